@@ -23,10 +23,12 @@ for r in items:
         for p in r['details']['restitution_curve']:
             print(f"    v = {p['v']/100:6.2f} m/s   e = {p['restitution']:.4f}")
 PY
-echo "--- sticking without first-contact dissipation, dt = 0.1, 0.05, 0.02 t_c"
+echo "--- sticking with the jkr model (no extra loss), dt = 0.1, 0.05, 0.02 t_c"
 for f in 0.1 0.05 0.02; do
-  "$sand" validate sticking --no-first-contact --dt-fraction "$f" || status=1
+  "$sand" validate sticking --model jkr --dt-fraction "$f" || status=1
 done
+echo "--- every contact-model preset: sticking velocity and separation energy"
+"$sand" validate models || status=1
 echo "--- ice (Wada et al. material)"
 "$sand" validate jkr sticking rolling breaking --material ice || status=1
 rm -f "$out"

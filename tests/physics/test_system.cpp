@@ -76,6 +76,7 @@ TEST(System, BondsTouchingPairsAndKeepsTheEquilibrium) {
 
 TEST(System, FirstContactIsAppliedOnceAndBooked) {
   EngineOptions o;
+  o.model = ContactModel::first_contact;
   System s(Material{}, o);
   const double r = Material{}.radius, v = 300.0;  // 3 m/s: bounces
   s.add_particle({-r - 1e-7, 0, 0}, {0.5 * v, 0, 0});
@@ -225,21 +226,23 @@ void expect_all_pass(const std::vector<ValidationResult>& rs) {
 
 TEST(Validation, Jkr) { expect_all_pass(validate_jkr(ValidationOptions{})); }
 
-TEST(Validation, StickingWithoutFirstContact) {
-  ValidationOptions o;
-  o.first_contact = false;
-  expect_all_pass(validate_sticking(o));
+TEST(Validation, StickingEveryModel) {
+  for (const auto& info : contact_models()) {
+    ValidationOptions o;
+    o.model = info.model;
+    expect_all_pass(validate_sticking(o));
+  }
 }
 
-TEST(Validation, StickingWithFirstContact) { expect_all_pass(validate_sticking(ValidationOptions{})); }
+TEST(Validation, ModelsSticksAndSeparatesAsEachPresetSays) { expect_all_pass(validate_models(ValidationOptions{})); }
 
 TEST(Validation, StickingConvergesWithTheTimeStep) {
   // The JKR-only threshold is an exact integrator test: closer at a smaller step.
   const Material m;
   const auto d = derive(m);
   const double exact = std::sqrt(4.0 * 0.935481 * d.F_c * d.delta_c / d.mass);
-  const double coarse = pair_sticking_velocity(m, false, 0.1);
-  const double fine = pair_sticking_velocity(m, false, 0.02);
+  const double coarse = pair_sticking_velocity(m, ContactModel::jkr, 0.1);
+  const double fine = pair_sticking_velocity(m, ContactModel::jkr, 0.02);
   EXPECT_LT(std::abs(fine - exact), 0.005 * exact);
   EXPECT_LE(std::abs(fine - exact), std::abs(coarse - exact) + 1e-4 * exact);
 }
@@ -252,7 +255,7 @@ TEST(Validation, Threads) { expect_all_pass(validate_threads(ValidationOptions{}
 
 TEST(Validation, UnknownNameIsAnError) {
   EXPECT_THROW((void)run_validation("nonsense", ValidationOptions{}), sand::Error);
-  EXPECT_EQ(validation_names().size(), 7u);
+  EXPECT_EQ(validation_names().size(), 8u);
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ namespace {
 
 struct ValidateArgs {
   std::vector<std::string> names;
-  bool list = false, json = false, no_first_contact = false;
+  bool list = false, json = false;
+  std::string model = "pd09";
   std::string material = "quartz", material_file;
   double dt_fraction = 0.1;
   int threads = 2;
@@ -43,7 +44,7 @@ void run(const ValidateArgs& a) {
   if (!(a.dt_fraction > 0.0)) throw Error(fmt::format("validate: --dt-fraction must be positive, got {}", a.dt_fraction));
   if (a.threads < 1) throw Error(fmt::format("validate: --threads must be >= 1, got {}", a.threads));
   opt.dt_fraction = a.dt_fraction;
-  opt.first_contact = !a.no_first_contact;
+  opt.model = physics::parse_contact_model(a.model, "validate --model");
   opt.threads = a.threads;
   opt.seed = a.seed;
   opt.energy_steps = a.energy_steps;
@@ -60,7 +61,7 @@ void run(const ValidateArgs& a) {
       nlohmann::json j = physics::to_json(r);
       j["program"] = program_info();
       j["material"] = material_json(opt.material);
-      j["inputs"] = {{"dt_fraction", opt.dt_fraction}, {"first_contact_dissipation", opt.first_contact},
+      j["inputs"] = {{"dt_fraction", opt.dt_fraction}, {"model", physics::name(opt.model)},
                      {"threads", opt.threads}, {"seed", opt.seed}};
       items.push_back(j);
     }
@@ -81,11 +82,12 @@ void run(const ValidateArgs& a) {
 void register_validate(CLI::App& app) {
   auto args = std::make_shared<ValidateArgs>();
   auto* cmd = app.add_subcommand("validate", "Run the engine's physics validations (jkr, sticking, rolling, breaking, "
-                                             "energy, momentum, threads, or all)");
+                                             "energy, momentum, threads, models, or all)");
   cmd->add_option("names", args->names, "Validation names, or 'all'");
   cmd->add_flag("--list", args->list, "List the validations");
   cmd->add_flag("--json", args->json, "JSON output: one object, or a list");
-  cmd->add_flag("--no-first-contact", args->no_first_contact, "sticking: switch the first-contact dissipation off");
+  cmd->add_option("--model", args->model, "contact-model preset checked: " + physics::contact_model_names() +
+                                              " (default pd09; `models` checks every preset)");
   cmd->add_option("--material", args->material, "Preset material: quartz (default) or ice");
   cmd->add_option("--material-file", args->material_file, "Material TOML file");
   cmd->add_option("--dt-fraction", args->dt_fraction, "Time step as a fraction of t_c (default 0.1)");

@@ -23,15 +23,13 @@ void add_collide_options(CLI::App* cmd, CollideOptions& o, bool velocity_require
   cmd->add_option("--dt", o.dt, "time step (s, or with a unit); default: dt-fraction * t_c");
   cmd->add_option("--dt-fraction", o.dt_fraction, "automatic time step as a fraction of t_c")
       ->check(CLI::Range(1e-6, 1.0));
-  cmd->add_flag("--no-first-contact", o.no_first_contact, "switch the first-contact dissipation off");
+  cmd->add_option("--model", o.model, "contact-model preset: " + physics::contact_model_names() +
+                                         " (default: the material file's `model`, else pd09; docs/contact-models.md)");
   cmd->add_option("--tvis", o.tvis, "viscoelastic normal damping time [s] (default 0: off)");
   auto* name = cmd->add_option("--material", o.material, "material preset: quartz | ice");
   cmd->add_option("--material-file", o.material_file, "material from a TOML file")->excludes(name);
   cmd->add_option("--max-time", o.max_time, "simulated-time limit (s or with a unit); default automatic");
   cmd->add_option("--max-wall", o.max_wall, "wall-clock limit [s]; 0 = none");
-  cmd->add_option("--breaking-extra", o.breaking_extra,
-                  "sensitivity option (not the seed's model): extra loss when a contact breaks, an energy "
-                  "(erg or with a unit) or 'scaled' = E_br(scaled) - E_break(JKR); default off");
 }
 
 void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& spec) {
@@ -42,17 +40,10 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
   spec.engine.threads = o.threads;
   spec.engine.dt = o.dt.empty() ? 0.0 : units::parse(o.dt, units::Dimension::time, "--dt");
   spec.engine.dt_fraction = o.dt_fraction;
-  spec.engine.first_contact_dissipation = !o.no_first_contact;
+  spec.engine.model = physics::resolve_contact_model(o.model, spec.material, "--model");
   spec.engine.viscoelastic_tvis = o.tvis;
   spec.max_sim_time = o.max_time.empty() ? 0.0 : units::parse(o.max_time, units::Dimension::time, "--max-time");
   spec.max_wall_seconds = o.max_wall;
-  if (o.breaking_extra == "scaled") {
-    const DerivedConstants d = derive(spec.material);
-    spec.engine.breaking_extra_energy = d.E_br - d.E_break_jkr;
-  } else if (!o.breaking_extra.empty()) {
-    spec.engine.breaking_extra_energy = units::parse(o.breaking_extra, units::Dimension::energy, "--breaking-extra");
-    if (spec.engine.breaking_extra_energy < 0.0) throw Error("--breaking-extra must be >= 0, got " + o.breaking_extra);
-  }
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);

@@ -21,13 +21,12 @@ struct CollideOptions {
   int threads = 1;
   std::string dt;          // "" = automatic
   double dt_fraction = 0.1;
-  bool no_first_contact = false;
+  std::string model;        // "" = the material file's model, else pd09
   double tvis = 0.0;
   std::string material = "quartz";
   std::string material_file;
   std::string max_time;    // "" = automatic
   double max_wall = 0.0;
-  std::string breaking_extra;  // "" = off, "scaled" or an energy
 };
 
 void add_collide_options(CLI::App* cmd, CollideOptions& o, bool velocity_required);

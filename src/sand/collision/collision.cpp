@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 #include "sand/aggregate/structure.hpp"
 #include "sand/collision/classify.hpp"
@@ -29,15 +30,13 @@ nlohmann::json engine_json(const physics::EngineOptions& e) {
   return {{"dt", e.dt},
           {"dt_fraction", e.dt_fraction},
           {"threads", e.threads},
-          {"first_contact_dissipation", e.first_contact_dissipation},
-          {"dissipate_on_recontact", e.dissipate_on_recontact},
+          {"model", physics::name(e.model)},
           {"inelastic", e.inelastic},
           {"breaking", e.breaking},
           {"viscoelastic_tvis", e.viscoelastic_tvis},
           {"rolling_modifier", e.rolling_modifier},
           {"sliding_modifier", e.sliding_modifier},
-          {"twisting_modifier", e.twisting_modifier},
-          {"breaking_extra_energy", e.breaking_extra_energy}};
+          {"twisting_modifier", e.twisting_modifier}};
 }
 
 nlohmann::json budget_json(const physics::EnergyBudget& b) {
@@ -51,8 +50,10 @@ nlohmann::json budget_json(const physics::EnergyBudget& b) {
           {"dissipated_sliding", b.dissipated_sliding},
           {"dissipated_twisting", b.dissipated_twisting},
           {"dissipated_breaking", b.dissipated_breaking},
+          {"dissipated_breaking_extra", b.dissipated_breaking_extra},
           {"dissipated_first_contact", b.dissipated_first_contact},
           {"dissipated_damping", b.dissipated_damping},
+          {"event_energy_pending", b.event_energy_pending},
           {"total", b.total()}};
 }
 
@@ -67,6 +68,33 @@ void write_frame(std::ofstream& out, const physics::System& sys, std::span<const
     out << "Si " << x[i].x << ' ' << x[i].y << ' ' << x[i].z << ' ' << r << ' ' << (i < n1 ? 0 : 1) << ' '
         << (labels.empty() ? 0 : labels[i]) << '\n';
   }
+}
+
+// The settling test's tolerances (docs/collision.md, "Settling").
+constexpr double settle_phi_tolerance = 0.01;     // relative change of a large fragment's phi
+constexpr double settle_large_fraction = 0.01;    // a "large" fragment holds at least this share of N
+constexpr double settle_mass_tolerance = 0.02;    // relative change of a large fragment's mass
+constexpr double settle_count_tolerance = 0.01;   // relative change of the number of fragments
+
+/// Whether two outcomes (fragment sizes, descending) are the same for what the seed measures:
+/// the same large fragments (>= 1% of the mass) with masses within 2% (or one monomer), and a
+/// fragment count within 1% (or one). A monomer chipped off or caught by a cloud of hundreds
+/// of small fragments does not count as a change.
+bool same_outcome(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b) {
+  if (a.empty() || b.empty()) return a.empty() && b.empty();
+  std::size_t total = 0;
+  for (const std::size_t s : a) total += s;
+  const double large = settle_large_fraction * static_cast<double>(total);
+  std::size_t la = 0, lb = 0;
+  while (la < a.size() && static_cast<double>(a[la]) >= large) ++la;
+  while (lb < b.size() && static_cast<double>(b[lb]) >= large) ++lb;
+  if (la != lb) return false;
+  for (std::size_t k = 0; k < la; ++k) {
+    const double d = std::abs(static_cast<double>(a[k]) - static_cast<double>(b[k]));
+    if (d > std::max(1.0, settle_mass_tolerance * static_cast<double>(b[k]))) return false;
+  }
+  const double dn = std::abs(static_cast<double>(a.size()) - static_cast<double>(b.size()));
+  return dn <= std::max(1.0, settle_count_tolerance * static_cast<double>(b.size()));
 }
 
 }  // namespace
@@ -105,6 +133,14 @@ nlohmann::json collide(const CollisionSpec& spec) {
   nlohmann::json out;
   out["program"] = program_info();
   out["material"] = material_json(spec.material);
+  {
+    const physics::ModelEnergies me = physics::model_energies(spec.engine.model, dc);
+    out["model"] = {{"name", physics::name(spec.engine.model)},
+                    {"first_contact_energy", me.first_contact},
+                    {"every_contact", me.every_contact},
+                    {"break_extra_energy", me.break_extra},
+                    {"units", "erg"}};
+  }
   out["seed"] = spec.seed;
   out["inputs"] = to_json(spec);
   out["units"] = "cgs: cm, g, s, erg, cm/s";
@@ -145,16 +181,41 @@ nlohmann::json collide(const CollisionSpec& spec) {
 
   std::string settle_reason;
   bool touched = false;
+  std::size_t pairs_meeting_later = 0;  // large-fragment pairs that can meet only after the time limit
   std::vector<int> labels;
   std::vector<FragmentMotion> motion;
   if (!set.will_touch) {
     settle_reason = "miss: the straight-line paths never bring two monomers into contact";
   } else {
+    // Settling (docs/collision.md): the outcome is what the seed measures -- the fragments'
+    // masses and the largest fragments' structure. It is final when the list of fragment sizes
+    // and the body-frame phi of the (up to) three largest fragments have not changed for the
+    // quiet window, and no two fragments can come within reach of each other before the
+    // simulated-time limit. Ringing inside a fragment, or a fragment turning, does not hold it.
     const std::uint64_t check_every = std::max<std::uint64_t>(50, static_cast<std::uint64_t>(quiet_window / dt / 20));
-    std::uint64_t last_made = made0, last_broken = broken0;
-    double last_restructuring = 0.0;
-    double last_change = sys.time();
+    const double phi_every = 0.2 * quiet_window;  // phi is costlier: at most 5 times a window
+    const double contact_distance = 2.0 * spec.material.radius;
+    std::vector<std::size_t> ref_sizes;
+    std::vector<double> ref_phi;
+    double last_change = sys.time(), last_phi = -1e300;
     const double t_start = sys.time();
+    auto largest_phi = [&](const std::vector<int>& lab, const std::vector<std::size_t>& sizes_by_label) {
+      std::vector<std::size_t> order(sizes_by_label.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return sizes_by_label[a] > sizes_by_label[b]; });
+      std::vector<double> phis;
+      const auto xs = sys.positions();
+      for (std::size_t r = 0; r < std::min<std::size_t>(3, order.size()); ++r) {
+        if (sizes_by_label[order[r]] < 3) break;
+        std::vector<Vec3> pts;
+        pts.reserve(sizes_by_label[order[r]]);
+        for (std::size_t i = 0; i < n; ++i)
+          if (static_cast<std::size_t>(lab[i]) == order[r]) pts.push_back(xs[i]);
+        phis.push_back(body_frame_phi(pts, spec.material.radius));
+      }
+      return phis;
+    };
     while (true) {
       // Whole blocks of steps (one thread team per block, the common step fused; the same
       // trajectory as single steps), cut at the frames.
@@ -165,15 +226,7 @@ nlohmann::json collide(const CollisionSpec& spec) {
         k += block;
         if (frames.is_open() && sys.step_count() % frame_every == 0) write_frame(frames, sys, labels, n1);
       }
-      const auto b = sys.energy();
-      const double restructuring = b.dissipated_rolling + b.dissipated_sliding + b.dissipated_twisting;
-      const bool changed = sys.contacts_made() != last_made || sys.contacts_broken() != last_broken ||
-                           restructuring - last_restructuring > 1e-5 * impact_energy;
       if (sys.contacts_made() != made0) touched = true;
-      if (changed) last_change = sys.time();
-      last_made = sys.contacts_made();
-      last_broken = sys.contacts_broken();
-      last_restructuring = restructuring;
       const double t = sys.time() - t_start;  // since the approach began
       if (!touched) {
         // Never touched and already past each other: a miss (possible for grazing paths once
@@ -189,16 +242,47 @@ nlohmann::json collide(const CollisionSpec& spec) {
           settle_reason = "miss: the aggregates passed each other without touching";
           break;
         }
-      }
-      if (touched && sys.time() - last_change >= quiet_window) {
-        const auto c = sys.contacts();
-        labels = connected_components(n, c);
-        motion = fragment_motion(labels, sys.positions(), sys.velocities(), sys.angular_velocities(), dc.mass,
-                                 dc.moment_of_inertia);
-        if (all_receding(motion, 2.0 * spec.material.radius)) {
-          settle_reason = "settled: no contact made or broken and no restructuring for the quiet window, "
-                          "no two fragments can meet again";
-          break;
+      } else {
+        labels = connected_components(n, sys.contacts());
+        std::vector<std::size_t> by_label;
+        for (const int l : labels) {
+          if (static_cast<std::size_t>(l) >= by_label.size()) by_label.resize(static_cast<std::size_t>(l) + 1, 0);
+          ++by_label[static_cast<std::size_t>(l)];
+        }
+        std::vector<std::size_t> sizes = by_label;
+        std::sort(sizes.begin(), sizes.end(), std::greater<>());
+        if (!same_outcome(sizes, ref_sizes)) {
+          ref_sizes = sizes;
+          ref_phi = largest_phi(labels, by_label);
+          last_phi = sys.time();
+          last_change = sys.time();
+        } else if (sys.time() - last_phi >= phi_every) {
+          const std::vector<double> phi = largest_phi(labels, by_label);
+          last_phi = sys.time();
+          bool moved = phi.size() != ref_phi.size();
+          for (std::size_t r = 0; !moved && r < phi.size(); ++r)
+            moved = std::abs(phi[r] - ref_phi[r]) > settle_phi_tolerance * ref_phi[r];
+          if (moved) {
+            ref_sizes = sizes;
+            ref_phi = phi;
+            last_change = sys.time();
+          }
+        }
+        if (sys.time() - last_change >= quiet_window) {
+          motion = fragment_motion(labels, sys.positions(), sys.velocities(), sys.angular_velocities(), dc.mass,
+                                   dc.moment_of_inertia);
+          // Only fragments that hold at least 1% of the mass each can change the outcome by meeting.
+          std::vector<FragmentMotion> large;
+          for (const auto& f : motion)
+            if (static_cast<double>(f.n) >= settle_large_fraction * static_cast<double>(n)) large.push_back(f);
+          const double horizon = std::max(0.0, max_time - t);
+          const std::size_t meet_now = pairs_that_can_meet(large, contact_distance, horizon);
+          pairs_meeting_later = pairs_that_can_meet(large, contact_distance, 1e300) - meet_now;
+          if (meet_now == 0) {
+            settle_reason = "settled: fragment masses and the largest fragments' phi unchanged for the quiet window, "
+                            "no two large fragments can meet before the time limit";
+            break;
+          }
         }
       }
       if (t >= max_time) {
@@ -272,6 +356,14 @@ nlohmann::json collide(const CollisionSpec& spec) {
   out["touched"] = touched;
   out["settled"] = settle_reason.rfind("not settled", 0) != 0;
   out["settle_reason"] = settle_reason;
+  out["settling"] = {{"quiet_window", quiet_window},
+                     {"phi_tolerance", settle_phi_tolerance},
+                     {"large_fraction", settle_large_fraction},
+                     {"large_mass_tolerance", settle_mass_tolerance},
+                     {"count_tolerance", settle_count_tolerance},
+                     {"max_sim_time", max_time},
+                     {"pairs_meeting_after_limit", pairs_meeting_later},
+                     {"units", "s"}};
   out["touching_phi_sigma"] = set.touching_shape.phi_sigma;
   out["sim_time"] = sys.time() - set.relax_time;
   out["relax_time"] = set.relax_time;
@@ -279,6 +371,7 @@ nlohmann::json collide(const CollisionSpec& spec) {
   out["steps"] = sys.step_count() - set.relax_steps;
   out["contacts_made"] = sys.contacts_made() - made0;
   out["contacts_broken"] = sys.contacts_broken() - broken0;
+  out["breaks_refused"] = sys.breaks_refused();
   out["energy"] = {{"impact", impact_energy},
                    {"initial", budget_json(initial)},
                    {"final", budget_json(final_budget)},
@@ -286,7 +379,7 @@ nlohmann::json collide(const CollisionSpec& spec) {
                    {"closure", (final_budget.total() - initial.total()) / impact_energy}};
   // Flat copies of the dissipated channels for sweeps and tables.
   for (const auto& key : {"dissipated_rolling", "dissipated_sliding", "dissipated_twisting", "dissipated_breaking",
-                          "dissipated_first_contact", "dissipated_damping"}) {
+                          "dissipated_breaking_extra", "dissipated_first_contact", "dissipated_damping"}) {
     out["energy"][key] = out["energy"]["final"][key];
   }
   out["conservation"] = {{"momentum_drift", norm(p1 - p0) / momentum_scale},

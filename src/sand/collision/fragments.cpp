@@ -1,5 +1,9 @@
 #include "sand/collision/fragments.hpp"
 
+#include <numbers>
+
+#include "sand/aggregate/structure.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <numeric>
@@ -87,6 +91,60 @@ bool all_receding(std::span<const FragmentMotion> fragments, double contact_dist
     }
   }
   return true;
+}
+
+std::size_t pairs_that_can_meet(std::span<const FragmentMotion> fragments, double contact_distance, double horizon) {
+  std::size_t count = 0;
+  for (std::size_t a = 0; a < fragments.size(); ++a) {
+    for (std::size_t b = a + 1; b < fragments.size(); ++b) {
+      const Vec3 dx = fragments[a].centre - fragments[b].centre;
+      const Vec3 dv = fragments[a].velocity - fragments[b].velocity;
+      const double reach = fragments[a].extent + fragments[b].extent + contact_distance;
+      const double d2 = norm2(dx), r2 = reach * reach;
+      const double approach = dot(dx, dv);
+      if (approach >= 0.0) continue;  // receding (their extents may still overlap)
+      if (d2 <= r2) {
+        ++count;  // approaching and within reach now
+        continue;
+      }
+      // |dx + dv t| = reach: the first root, if real, is when they come within reach.
+      const double v2 = norm2(dv);
+      const double disc = approach * approach - v2 * (d2 - r2);
+      if (disc < 0.0) continue;  // they pass farther apart
+      const double t_enter = (-approach - std::sqrt(disc)) / v2;
+      if (t_enter <= horizon) ++count;
+    }
+  }
+  return count;
+}
+
+double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions) {
+  const std::size_t n = x.size();
+  if (n == 0) return 0.0;
+  Vec3 c;
+  for (const auto& p : x) c += p;
+  c /= static_cast<double>(n);
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  for (const auto& p : x) {
+    const Eigen::Vector3d r(p.x - c.x, p.y - c.y, p.z - c.z);
+    s += r * r.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s);
+  const Eigen::Matrix3d axes = es.eigenvectors();  // columns: principal axes
+  aggregate::Aggregate body;
+  body.monomer_radius = monomer_radius;
+  body.positions.reserve(n);
+  for (const auto& p : x) {
+    const Eigen::Vector3d r = axes.transpose() * Eigen::Vector3d(p.x - c.x, p.y - c.y, p.z - c.z);
+    body.positions.push_back({r(0), r(1), r(2)});
+  }
+  const std::vector<Vec3> use = aggregate::orientation_directions(directions, 1);
+  double sigma = 0.0;
+  for (const Vec3& d : use) sigma += aggregate::projected_area_exact(body, d);
+  sigma /= static_cast<double>(use.size());
+  const double r_sigma = std::sqrt(sigma / std::numbers::pi);
+  const double q = monomer_radius / r_sigma;
+  return static_cast<double>(n) * q * q * q;
 }
 
 std::array<double, 3> gyration_eigenvalues(std::span<const Vec3> x) {

@@ -37,6 +37,18 @@ struct FragmentMotion {
 /// than extent_a + extent_b + contact_distance (then the two cannot touch).
 [[nodiscard]] bool all_receding(std::span<const FragmentMotion> fragments, double contact_distance);
 
+/// Number of fragment pairs that, moving on straight lines, come within
+/// extent_a + extent_b + contact_distance of each other (centre to centre) within `horizon` [s]
+/// from now (approaching pairs already that close count; receding pairs never do, as in
+/// all_receding). 0 means no two fragments can meet before then.
+[[nodiscard]] std::size_t pairs_that_can_meet(std::span<const FragmentMotion> fragments, double contact_distance,
+                                              double horizon);
+
+/// A filling factor phi = N (a / R_sigma)^3 of a fragment that does not change when the fragment
+/// turns: sigma is averaged over `directions` fixed in its principal-axes frame. For the
+/// settling test, not for the reported structure (which uses aggregate::measure).
+[[nodiscard]] double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions = 32);
+
 /// Principal values (descending) of the gyration tensor of a set of points [cm^2].
 [[nodiscard]] std::array<double, 3> gyration_eigenvalues(std::span<const Vec3> x);
 

@@ -99,6 +99,10 @@ Material Material::from_toml_file(const std::string& path) {
       m.poisson_ratio = number(units::Dimension::dimensionless);
     } else if (k == "xi_crit") {
       m.xi_crit = number(units::Dimension::length);
+    } else if (k == "model") {
+      auto s = node.value<std::string>();
+      if (!s || s->empty()) throw Error(fmt::format("material file {}:{}: model must be a preset name string", path, line));
+      m.contact_model = *s;
     } else if (k == "first_contact_energy") {
       m.first_contact_energy = number(units::Dimension::energy);
     } else {

@@ -21,13 +21,16 @@ struct Material {
   /// time [erg]; negative means "derive it": E_br(scaled) - 0.9355 F_c delta_c, so that a head-on
   /// monomer pair sticks below 1/2 mu v^2 = E_br(scaled). See docs/first-contact.md.
   double first_contact_energy = -1.0;
+  /// Contact-model preset this material is meant to be run with (physics/contact_model.hpp;
+  /// TOML key `model`); empty = the program's default. A command's --model overrides it.
+  std::string contact_model;
 
   [[nodiscard]] static Material quartz();
   [[nodiscard]] static Material ice();
   /// "quartz" | "ice"; throws sand::Error for an unknown name.
   [[nodiscard]] static Material by_name(std::string_view name);
   /// TOML file with keys name, radius, density, surface_energy, youngs_modulus, poisson_ratio,
-  /// xi_crit [, first_contact_energy]; values may carry units ("0.6um"). Throws sand::Error.
+  /// xi_crit [, first_contact_energy, model]; values may carry units ("0.6um"). Throws sand::Error.
   [[nodiscard]] static Material from_toml_file(const std::string& path);
   /// Throws sand::Error naming the first invalid parameter.
   void validate() const;

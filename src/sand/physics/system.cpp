@@ -58,6 +58,7 @@ struct System::Impl {
   Material material;
   DerivedConstants dc;
   EngineOptions opt;
+  ModelEnergies model{};  // the contact model's extra losses, resolved for the material
   ContactParams cp{};
   double dt = 0, time = 0;
   std::uint64_t steps = 0;
@@ -76,7 +77,7 @@ struct System::Impl {
   std::unordered_set<std::uint64_t> touched;
 
   EnergyBudget dissipated;  // only the dissipated_* fields are used
-  std::uint64_t made = 0, broken = 0;
+  std::uint64_t made = 0, broken = 0, refused = 0;
   double event_residual = 0;  // event energy that could not be removed (pair motion too slow) [erg]
   bool list_valid = false, forces_valid = false, non_finite = false;
   double relax_rate = 0;
@@ -410,7 +411,6 @@ void System::Impl::book_tallies() {
 }
 
 void System::Impl::process_events(bool correct_events) {
-  const double e_fc = opt.first_contact_dissipation ? dc.first_contact_energy : 0.0;
   for (std::size_t c = 0; c < tallies.size(); ++c) {
     if (tallies[c].events() == 0) continue;
     const std::size_t end = std::min(pairs.size(), (c + 1) * kChunk);
@@ -419,30 +419,39 @@ void System::Impl::process_events(bool correct_events) {
       const std::uint32_t ev = pairs.event[k];
       pairs.event[k] = 0;
       const std::uint32_t i = pairs.i[k], j = pairs.j[k];
+      const Vec3 nc = normalized(x[i] - x[j]);
       if (opt.event_energy_correction && correct_events) {
-        const Vec3 nc = normalized(x[i] - x[j]);
         const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, pairs.event_energy[k]);
         v[i] += imp.dv1;
         v[j] += imp.dv2;
         event_residual += pairs.event_energy[k] - imp.dissipated;
       }
-      if (ev == kBroken && opt.breaking_extra_energy > 0.0) {
-        const Vec3 nc = normalized(x[i] - x[j]);
-        const first_contact::Impulse imp =
-            first_contact::remove_normal_energy(v[i], v[j], nc, mass, opt.breaking_extra_energy);
-        v[i] += imp.dv1;
-        v[j] += imp.dv2;
-        dissipated.dissipated_breaking += imp.dissipated;
-      }
       if (ev != kCreated) {
         ++broken;
+        if (model.break_extra > 0.0) {
+          // The break costs model.break_extra on top of the JKR hysteresis. A pair whose
+          // separating normal motion holds less cannot pay: its normal motion is reversed (no
+          // energy change, an impulse along n_c), so it falls back into contact and loses the
+          // JKR cycle again -- the contact has not broken (break-scaled, docs/contact-models.md).
+          const double u = dot(v[i] - v[j], nc);
+          if (0.25 * mass * u * u >= model.break_extra && u > 0.0) {
+            const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, model.break_extra);
+            v[i] += imp.dv1;
+            v[j] += imp.dv2;
+            dissipated.dissipated_breaking_extra += imp.dissipated;
+          } else {
+            const Vec3 dv = (u > 0.0 ? -u : 0.0) * nc;  // reverse the separating motion
+            v[i] += dv;
+            v[j] -= dv;
+            ++refused;
+          }
+        }
         continue;
       }
       ++made;
       const bool first = touched.insert(touch_key(i, j)).second;
-      if (e_fc > 0.0 && (first || opt.dissipate_on_recontact)) {
-        const Vec3 nc = normalized(x[i] - x[j]);
-        const first_contact::Impulse imp = first_contact::apply(v[i], v[j], nc, mass, e_fc);
+      if (model.first_contact > 0.0 && (first || model.every_contact)) {
+        const first_contact::Impulse imp = first_contact::apply(v[i], v[j], nc, mass, model.first_contact);
         v[i] += imp.dv1;
         v[j] += imp.dv2;
         dissipated.dissipated_first_contact += imp.dissipated;
@@ -481,6 +490,7 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
   s.material = material;
   s.dc = derive(material);
   s.opt = options;
+  s.model = model_energies(options.model, s.dc);
   if (options.threads < 1) throw Error(fmt::format("engine: threads must be >= 1, got {}", options.threads));
   if (!std::isfinite(options.dt) || options.dt < 0.0)
     throw Error(fmt::format("engine: dt must be >= 0 (0 = automatic), got {}", options.dt));
@@ -488,8 +498,6 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
     throw Error(fmt::format("engine: dt_fraction must be positive, got {}", options.dt_fraction));
   if (!std::isfinite(options.viscoelastic_tvis) || options.viscoelastic_tvis < 0.0)
     throw Error(fmt::format("engine: viscoelastic_tvis must be >= 0, got {}", options.viscoelastic_tvis));
-  if (!std::isfinite(options.breaking_extra_energy) || options.breaking_extra_energy < 0.0)
-    throw Error(fmt::format("engine: breaking_extra_energy must be >= 0 erg, got {}", options.breaking_extra_energy));
   for (const auto& [name, value] : {std::pair{"rolling_modifier", options.rolling_modifier},
                                     std::pair{"sliding_modifier", options.sliding_modifier},
                                     std::pair{"twisting_modifier", options.twisting_modifier}})
@@ -776,10 +784,12 @@ std::size_t System::contact_count() const {
 }
 std::uint64_t System::contacts_made() const { return impl_->made; }
 std::uint64_t System::contacts_broken() const { return impl_->broken; }
+std::uint64_t System::breaks_refused() const { return impl_->refused; }
 
 EnergyBudget System::energy() const {
   const Impl& s = *impl_;
   EnergyBudget e = s.dissipated;
+  e.event_energy_pending = s.event_residual;
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     e.kinetic_translation += 0.5 * s.mass * norm2(s.v[i]);
     e.kinetic_rotation += 0.5 * s.inertia * norm2(s.w[i]);
@@ -834,7 +844,8 @@ void System::set_relaxation_damping(double rate) {
 void System::reset_dissipation_counters() {
   EnergyBudget& d = impl_->dissipated;
   d.dissipated_rolling = d.dissipated_sliding = d.dissipated_twisting = 0;
-  d.dissipated_breaking = d.dissipated_first_contact = d.dissipated_damping = d.dissipated_relaxation = 0;
+  d.dissipated_breaking = d.dissipated_breaking_extra = d.dissipated_first_contact = 0;
+  d.dissipated_damping = d.dissipated_relaxation = 0;
 }
 
 const Material& System::material() const { return impl_->material; }

@@ -12,6 +12,7 @@
 
 #include "sand/core/material.hpp"
 #include "sand/core/vec3.hpp"
+#include "sand/physics/contact_model.hpp"
 
 namespace sand::physics {
 
@@ -19,8 +20,8 @@ struct EngineOptions {
   double dt = 0.0;            // time step [s]; 0 = automatic, dt_fraction * t_c
   double dt_fraction = 0.1;   // automatic step as a fraction of t_c
   int threads = 1;            // OpenMP threads (results do not depend on it)
-  bool first_contact_dissipation = true;  // the seed's extra loss when a pair first touches
-  bool dissipate_on_recontact = false;    // also apply it when a pair touches again
+  /// Which extra losses a run charges (contact_model.hpp, docs/contact-models.md).
+  ContactModel model = default_contact_model();
   bool inelastic = true;      // false: rolling/sliding/twisting springs never slip (energy tests)
   bool breaking = true;       // false: contacts never break
   double viscoelastic_tvis = 0.0;  // normal damping time [s]; 0 = off (default, as the seed)
@@ -31,12 +32,6 @@ struct EngineOptions {
   /// JKR force jumps there); an impulse along the normal, see contact_law.hpp. Off only for
   /// demonstrating the first-order error it removes.
   bool event_energy_correction = true;
-  /// Sensitivity option, off by default (not in the seed's model as described): extra energy
-  /// [erg] removed from the relative normal motion of a pair when its contact breaks (an impulse
-  /// along the normal; the motion is stopped if it holds less). Booked as dissipated_breaking.
-  /// docs/reproduction.md uses E_br(scaled) - 1.54 F_c delta_c to test why the seed's
-  /// aggregates are stronger than ours.
-  double breaking_extra_energy = 0.0;
 };
 
 /// Energy accounting [erg]. Every joule that leaves the mechanical energy lands in one channel.
@@ -45,14 +40,18 @@ struct EnergyBudget {
   double elastic_normal = 0, elastic_rolling = 0, elastic_sliding = 0, elastic_twisting = 0;
   double dissipated_rolling = 0, dissipated_sliding = 0, dissipated_twisting = 0;
   double dissipated_breaking = 0;       // JKR hysteresis: energy lost when contacts break
-  double dissipated_first_contact = 0;  // the seed's first-contact channel
+  double dissipated_first_contact = 0;  // first-contact loss of the model (first-contact*, break-scaled)
+  double dissipated_breaking_extra = 0; // break cost beyond JKR of the break-scaled model
   double dissipated_damping = 0;        // optional viscoelastic normal damping
   double dissipated_relaxation = 0;     // artificial velocity damping used only to relax aggregates
+  /// Diagnostic, not a channel: event energy (contact_law.hpp) the engine could not yet take
+  /// back from a pair's normal motion; the budget closes to within it [erg].
+  double event_energy_pending = 0;
   [[nodiscard]] double kinetic() const { return kinetic_translation + kinetic_rotation; }
   [[nodiscard]] double elastic() const { return elastic_normal + elastic_rolling + elastic_sliding + elastic_twisting; }
   [[nodiscard]] double dissipated() const {
     return dissipated_rolling + dissipated_sliding + dissipated_twisting + dissipated_breaking +
-           dissipated_first_contact + dissipated_damping + dissipated_relaxation;
+           dissipated_breaking_extra + dissipated_first_contact + dissipated_damping + dissipated_relaxation;
   }
   /// Conserved: kinetic + elastic + dissipated.
   [[nodiscard]] double total() const { return kinetic() + elastic() + dissipated(); }
@@ -95,6 +94,9 @@ class System {
   [[nodiscard]] std::size_t contact_count() const;
   [[nodiscard]] std::uint64_t contacts_made() const;    // cumulative since construction
   [[nodiscard]] std::uint64_t contacts_broken() const;  // cumulative since construction
+  /// Breaks that the break-scaled model refused (the pair held less than the break cost and
+  /// was sent back into contact), cumulative; they count in contacts_broken as well.
+  [[nodiscard]] std::uint64_t breaks_refused() const;
 
   [[nodiscard]] EnergyBudget energy() const;
   [[nodiscard]] Vec3 momentum() const;          // [g cm/s]

@@ -85,7 +85,8 @@ nlohmann::json to_json(const ValidationResult& r) {
 }
 
 const std::vector<std::string>& validation_names() {
-  static const std::vector<std::string> names{"jkr", "sticking", "rolling", "breaking", "energy", "momentum", "threads"};
+  static const std::vector<std::string> names{"jkr",    "sticking", "rolling", "breaking",
+                                              "energy", "momentum", "threads", "models"};
   return names;
 }
 
@@ -94,6 +95,7 @@ std::vector<ValidationResult> run_validation(const std::string& name, const Vali
   if (name == "sticking") return validate_sticking(opt);
   if (name == "rolling") return validate_rolling(opt);
   if (name == "breaking") return validate_breaking(opt);
+  if (name == "models") return validate_models(opt);
   if (name == "energy") return validate_energy(opt);
   if (name == "momentum") return validate_momentum(opt);
   if (name == "threads") return validate_threads(opt);
@@ -162,9 +164,9 @@ std::vector<ValidationResult> validate_jkr(const ValidationOptions& opt) {
 }
 
 // ------------------------------------------------------------------------------ sticking ---
-double pair_restitution(const Material& m, double v, bool first_contact, double dt_fraction) {
+double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction) {
   EngineOptions eo;
-  eo.first_contact_dissipation = first_contact;
+  eo.model = model;
   eo.dt_fraction = dt_fraction;
   System s(m, eo);
   const double r = m.radius;
@@ -177,7 +179,7 @@ double pair_restitution(const Material& m, double v, bool first_contact, double 
   const std::uint64_t max_steps = static_cast<std::uint64_t>(400.0 / dt_fraction) + 100;
   for (std::uint64_t k = 0; k < max_steps; k += 10) {
     s.run(10);
-    if (s.contacts_broken() > 0) {
+    if (s.contacts_broken() > s.breaks_refused()) {  // a break the model let happen
       s.run(5);  // free flight: forces are zero beyond the break distance
       return (s.velocities()[1].x - s.velocities()[0].x) / v;
     }
@@ -185,37 +187,85 @@ double pair_restitution(const Material& m, double v, bool first_contact, double 
   return 0.0;
 }
 
-double pair_sticking_velocity(const Material& m, bool first_contact, double dt_fraction) {
+double expected_sticking_energy(const DerivedConstants& d, ContactModel model) {
+  const double cycle = (jkr::energy_scaled(jkr::s_break()) - jkr::energy_scaled(jkr::s_touch())) * d.F_c * d.delta_c;
+  const ModelEnergies e = model_energies(model, d);
+  return cycle + e.first_contact + e.break_extra;
+}
+
+double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction) {
   const DerivedConstants d = derive(m);
-  const double guess = std::sqrt(4.0 * (first_contact ? d.E_br : 0.9355 * d.F_c * d.delta_c) / d.mass);
+  const double guess = std::sqrt(4.0 * expected_sticking_energy(d, model) / d.mass);
   double lo = 0.5 * guess, hi = 2.0 * guess;
-  if (pair_restitution(m, lo, first_contact, dt_fraction) > 0.0 || pair_restitution(m, hi, first_contact, dt_fraction) == 0.0)
+  if (pair_restitution(m, lo, model, dt_fraction) > 0.0 || pair_restitution(m, hi, model, dt_fraction) == 0.0)
     throw Error("validate sticking: threshold not bracketed in [0.5, 2] x the expected value");
   for (int it = 0; it < 30 && hi - lo > 1e-5 * guess; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (pair_restitution(m, mid, first_contact, dt_fraction) > 0.0) hi = mid; else lo = mid;
+    if (pair_restitution(m, mid, model, dt_fraction) > 0.0) hi = mid; else lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction) {
+  EngineOptions eo;
+  eo.model = model;
+  eo.dt_fraction = dt_fraction;
+  System s(m, eo);
+  const DerivedConstants& d = s.constants();
+  const double half = 0.5 * (2.0 * m.radius - d.delta_0);
+  const double u = std::sqrt(2.0 * e / (0.5 * d.mass));  // relative speed, 1/2 mu u^2 = e
+  s.add_particle({-half, 0, 0}, {-0.5 * u, 0, 0});
+  s.add_particle({half, 0, 0}, {0.5 * u, 0, 0});
+  s.bond_touching_pairs();
+  // Long enough for a few refused breaks and returns; the pair is free once it has broken.
+  s.run(static_cast<std::uint64_t>(400.0 / dt_fraction));
+  return s.contact_count() == 0 && s.velocities()[1].x - s.velocities()[0].x > 0.0;
+}
+
+double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction) {
+  const DerivedConstants d = derive(m);
+  const double guess = d.E_break_jkr + model_energies(model, d).break_extra;
+  double lo = 0.5 * guess, hi = 2.0 * guess;
+  if (pair_separates(m, lo, model, dt_fraction) || !pair_separates(m, hi, model, dt_fraction))
+    throw Error("validate breaking: separation energy not bracketed in [0.5, 2] x the expected value");
+  for (int it = 0; it < 30 && hi - lo > 1e-5 * guess; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (pair_separates(m, mid, model, dt_fraction)) hi = mid; else lo = mid;
   }
   return 0.5 * (lo + hi);
 }
 
 std::vector<ValidationResult> validate_sticking(const ValidationOptions& opt) {
   const DerivedConstants d = derive(opt.material);
-  const double cycle = (jkr::energy_scaled(jkr::s_break()) - jkr::energy_scaled(jkr::s_touch())) * d.F_c * d.delta_c;
   std::vector<ValidationResult> out;
-  const double v = pair_sticking_velocity(opt.material, opt.first_contact, opt.dt_fraction);
-  if (opt.first_contact) {
-    out.push_back(make("sticking.velocity_first_contact", v, std::sqrt(4.0 * d.E_br / d.mass), "cm/s", 0.05));
-  } else {
-    out.push_back(make("sticking.velocity_jkr", v, std::sqrt(4.0 * cycle / d.mass), "cm/s", 0.01));
-  }
+  const double v = pair_sticking_velocity(opt.material, opt.model, opt.dt_fraction);
+  const double expected = std::sqrt(4.0 * expected_sticking_energy(d, opt.model) / d.mass);
+  out.push_back(make(fmt::format("sticking.velocity[{}]", name(opt.model)), v, expected, "cm/s",
+                     opt.model == ContactModel::jkr ? 0.01 : 0.02));
   nlohmann::json curve = nlohmann::json::array();
   for (double vm : {0.05, 0.1, 0.13, 0.14, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 3.0, 5.0, 10.0}) {
-    curve.push_back({{"v", vm * 100.0}, {"restitution", pair_restitution(opt.material, vm * 100.0, opt.first_contact, opt.dt_fraction)}});
+    curve.push_back({{"v", vm * 100.0}, {"restitution", pair_restitution(opt.material, vm * 100.0, opt.model, opt.dt_fraction)}});
   }
-  out.back().extra = {{"first_contact_dissipation", opt.first_contact},
+  out.back().extra = {{"model", name(opt.model)},
                       {"dt_over_t_c", opt.dt_fraction},
                       {"restitution_curve", curve},
                       {"units", "v in cm/s"}};
+  return out;
+}
+
+std::vector<ValidationResult> validate_models(const ValidationOptions& opt) {
+  const DerivedConstants d = derive(opt.material);
+  std::vector<ValidationResult> out;
+  for (const ContactModelInfo& info : contact_models()) {
+    const double v = pair_sticking_velocity(opt.material, info.model, opt.dt_fraction);
+    out.push_back(make(fmt::format("models.sticking_velocity[{}]", info.name), v,
+                       std::sqrt(4.0 * expected_sticking_energy(d, info.model) / d.mass), "cm/s",
+                       info.model == ContactModel::jkr ? 0.01 : 0.02));
+    const double e = pair_separation_energy(opt.material, info.model, opt.dt_fraction);
+    out.push_back(make(fmt::format("models.separation_energy[{}]", info.name), e,
+                       d.E_break_jkr + model_energies(info.model, d).break_extra, "erg", 0.02));
+    out.back().extra = {{"over_E_br", e / d.E_br}};
+  }
   return out;
 }
 
@@ -280,6 +330,12 @@ std::vector<ValidationResult> validate_breaking(const ValidationOptions& opt) {
   out.push_back(make("breaking.work", work, 1.5426 * d.F_c * d.delta_c, "erg", 0.01));
   out.back().extra = {{"work_over_Fc_delta_c", work / (d.F_c * d.delta_c)}, {"steps", k}};
   out.push_back(make("breaking.pull_off_force", -f_min, d.F_c, "dyn", 0.01));
+  // What the model charges for breaking a contact at rest, from the dynamics: the least kinetic
+  // energy that separates a bonded pair (JKR 1.5426 F_c delta_c; break-scaled E_br).
+  const double e_sep = pair_separation_energy(opt.material, opt.model, opt.dt_fraction);
+  out.push_back(make(fmt::format("breaking.separation_energy[{}]", name(opt.model)), e_sep,
+                     d.E_break_jkr + model_energies(opt.model, d).break_extra, "erg", 0.02));
+  out.back().extra = {{"model", name(opt.model)}, {"over_E_br", e_sep / d.E_br}};
   return out;
 }
 
@@ -310,7 +366,7 @@ std::vector<ValidationResult> validate_energy(const ValidationOptions& opt) {
   elastic.dt_fraction = 0.05;
   elastic.inelastic = false;
   elastic.breaking = false;
-  elastic.first_contact_dissipation = false;
+  elastic.model = ContactModel::jkr;
   {
     // A dimer, compressed out of equilibrium, spinning and tumbling: normal, rolling, sliding
     // and twisting springs all oscillate.
@@ -381,6 +437,7 @@ std::vector<ValidationResult> validate_energy(const ValidationOptions& opt) {
 std::vector<ValidationResult> validate_momentum(const ValidationOptions& opt) {
   EngineOptions eo;
   eo.dt_fraction = opt.dt_fraction;
+  eo.model = opt.model;
   const double v = 200.0;
   System s = make_collision(opt.material, eo, opt.cluster_size / 2, v, 0.4, opt.seed);
   // Give the bodies spin too.
@@ -403,6 +460,7 @@ std::vector<ValidationResult> validate_threads(const ValidationOptions& opt) {
   auto run = [&](int threads) {
     EngineOptions eo;
     eo.dt_fraction = opt.dt_fraction;
+    eo.model = opt.model;
     eo.threads = threads;
     System s = make_collision(opt.material, eo, opt.cluster_size / 2, 200.0, 0.3, opt.seed);
     s.run(static_cast<std::uint64_t>(200.0 / opt.dt_fraction));

@@ -5,19 +5,22 @@
 ///
 ///  jkr       special points of the JKR curve (equilibrium, touching, force minimum -F_c at
 ///            delta = -0.4807 delta_c, break point -5/9 F_c at -delta_c) and F_c = 3 pi gamma R
-///  sticking  head-on monomer pair, bisection on v for the sticking threshold: without
-///            first-contact dissipation sqrt(4 * 0.9355 F_c delta_c / m0) (0.1326 m/s, 1%);
-///            with it sqrt(4 E_br(scaled) / m0) (1.48 m/s, 5%); plus the restitution curve
+///  sticking  head-on monomer pair, bisection on v for the sticking threshold of the contact
+///            model: jkr sqrt(4 * 0.9355 F_c delta_c / m0) (0.1326 m/s, 1%); the others
+///            sqrt(4 E_br(scaled) / m0) (1.48 m/s, 2%); plus the restitution curve
 ///  rolling   a monomer rolled kinematically around another until it has turned by 90 degrees
 ///            about its own centre (contact displacement pi R / 2): dissipates E_roll (5%)
 ///  breaking  a pair pulled apart quasi-statically from equilibrium: work 1.5426 F_c delta_c
 ///            (the velocity changes the contact forces cause, not the energy formulas) and
-///            the largest attraction F_c
+///            the largest attraction F_c; and, with the model's losses, the least kinetic
+///            energy that separates a bonded pair at rest: 1.5426 F_c delta_c, or E_br(scaled)
+///            for break-scaled (2%)
 ///  energy    drift of the total energy of a vibrating 100-monomer cluster with every inelastic
 ///            channel and breaking off (< 1e-6 over 1e5 steps); budget closure of a collision
 ///            with all channels on
 ///  momentum  linear and angular momentum in a collision of two clusters (round-off)
 ///  threads   the same collision on 1 and 2 threads gives bitwise identical positions
+///  models    sticking velocity and separation energy of every contact-model preset
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -45,7 +48,7 @@ struct ValidationResult {
 struct ValidationOptions {
   Material material = Material::quartz();
   double dt_fraction = 0.1;        // time step as a fraction of t_c
-  bool first_contact = true;       // sticking: with the seed's first-contact dissipation
+  ContactModel model = default_contact_model();  // the contact-model preset checked
   int threads = 2;                 // threads: the count compared with 1
   std::uint64_t seed = 1;          // clusters
   std::uint64_t energy_steps = 100000;  // energy: steps of the drift run
@@ -65,12 +68,22 @@ struct ValidationOptions {
 [[nodiscard]] std::vector<ValidationResult> validate_energy(const ValidationOptions& opt);
 [[nodiscard]] std::vector<ValidationResult> validate_momentum(const ValidationOptions& opt);
 [[nodiscard]] std::vector<ValidationResult> validate_threads(const ValidationOptions& opt);
+/// Sticking velocity and separation energy of every contact-model preset.
+[[nodiscard]] std::vector<ValidationResult> validate_models(const ValidationOptions& opt);
 
 /// Head-on pair at relative speed v [cm/s]: returns the coefficient of restitution (0 if the
-/// pair stuck). `first_contact` switches the seed's dissipation.
-[[nodiscard]] double pair_restitution(const Material& m, double v, bool first_contact, double dt_fraction);
+/// pair stuck) under a contact model.
+[[nodiscard]] double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction);
 /// Sticking threshold of a head-on pair by bisection [cm/s].
-[[nodiscard]] double pair_sticking_velocity(const Material& m, bool first_contact, double dt_fraction);
+[[nodiscard]] double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction);
+/// The energy the model expects a head-on pair to need to bounce, 1/2 mu v_stick^2: the JKR
+/// touch-to-break cycle plus the model's first-contact and break losses [erg].
+[[nodiscard]] double expected_sticking_energy(const DerivedConstants& d, ContactModel model);
+/// Whether a pair bonded at rest at the JKR equilibrium, given relative kinetic energy e [erg]
+/// along the line of centres (apart), ends up separated (no contact, receding).
+[[nodiscard]] bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction);
+/// The least such energy, by bisection [erg]: what breaking a contact at rest costs.
+[[nodiscard]] double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction);
 
 /// A random tree cluster of n monomers for tests and benchmarks: each new monomer is attached
 /// to a random earlier one at centre distance 2 r0 - overlap, in a random direction, and kept

@@ -135,8 +135,7 @@ nlohmann::json spec_json(const collision::CollisionSpec& s) {
             {"youngs_modulus", m.youngs_modulus}, {"poisson_ratio", m.poisson_ratio}, {"xi_crit", m.xi_crit},
             {"first_contact_energy", m.first_contact_energy}}},
           {"engine",
-           {{"dt", e.dt}, {"dt_fraction", e.dt_fraction}, {"first_contact_dissipation", e.first_contact_dissipation},
-            {"dissipate_on_recontact", e.dissipate_on_recontact}, {"inelastic", e.inelastic},
+           {{"dt", e.dt}, {"dt_fraction", e.dt_fraction}, {"model", physics::name(e.model)}, {"inelastic", e.inelastic},
             {"breaking", e.breaking}, {"viscoelastic_tvis", e.viscoelastic_tvis},
             {"rolling_modifier", e.rolling_modifier}, {"sliding_modifier", e.sliding_modifier},
             {"twisting_modifier", e.twisting_modifier}}},
@@ -154,6 +153,7 @@ nlohmann::json Task::to_json(const Study& study) const {
                       {"velocity", velocity},
                       {"b_frac", b_frac},
                       {"orientation", orientation},
+                      {"model", physics::name(model)},
                       {"seed", seed},
                       {"m0", d.mass},
                       {"E_br", d.E_br},
@@ -174,7 +174,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   }
   ctx.check_keys(root,
                  {"name", "seed", "orientations", "aggregate_per_orientation", "material", "max_sim_time",
-                  "max_wall_seconds", "velocities", "b_frac", "mass_ratios", "engine", "aggregate"},
+                  "max_wall_seconds", "velocities", "b_frac", "mass_ratios", "models", "engine", "aggregate"},
                  "the study");
   Study st;
   st.name = fs::path(source).stem().string();
@@ -251,8 +251,8 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     auto t = n->as_table();
     if (!t) ctx.fail(*n, "key 'engine' must be a table [engine]");
     ctx.check_keys(*t,
-                   {"dt", "dt_fraction", "first_contact_dissipation", "dissipate_on_recontact", "viscoelastic_tvis",
-                    "rolling_modifier", "sliding_modifier", "twisting_modifier"},
+                   {"dt", "dt_fraction", "model", "viscoelastic_tvis", "rolling_modifier", "sliding_modifier",
+                    "twisting_modifier"},
                    "[engine]");
     auto& e = st.engine;
     auto positive = [&](const char* key, double& out, units::Dimension d, bool allow_zero) {
@@ -268,10 +268,41 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     positive("rolling_modifier", e.rolling_modifier, units::Dimension::dimensionless, false);
     positive("sliding_modifier", e.sliding_modifier, units::Dimension::dimensionless, false);
     positive("twisting_modifier", e.twisting_modifier, units::Dimension::dimensionless, false);
-    if (auto v = t->get("first_contact_dissipation")) e.first_contact_dissipation = ctx.boolean(*v, "engine.first_contact_dissipation");
-    if (auto v = t->get("dissipate_on_recontact")) e.dissipate_on_recontact = ctx.boolean(*v, "engine.dissipate_on_recontact");
+    if (auto v = t->get("model")) {
+      if (root.get("models")) ctx.fail(*v, "key 'engine.model': give either engine.model or the axis 'models', not both");
+      try {
+        st.models = {physics::parse_contact_model(ctx.string(*v, "engine.model"), "key 'engine.model'")};
+      } catch (const Error& err) {
+        ctx.fail(*v, err.what());
+      }
+    }
   }
   st.engine.threads = 1;
+  if (auto n = root.get("models")) {
+    auto a = n->as_array();
+    if (!a || a->empty()) ctx.fail(*n, "key 'models': expected a non-empty list of contact-model names");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string key = fmt::format("models[{}]", i);
+      const std::string name = ctx.string(*a->get(i), key);
+      try {
+        st.models.push_back(physics::parse_contact_model(name, "key '" + key + "'"));
+      } catch (const Error& err) {
+        ctx.fail(*a->get(i), err.what());
+      }
+    }
+    auto sorted = st.models;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      ctx.fail(*n, "key 'models': a model is listed twice (pd09 is the same as the preset it names)");
+  }
+  if (st.models.empty()) {
+    try {
+      st.models = {physics::resolve_contact_model("", st.material, "key 'material'")};
+    } catch (const Error& err) {
+      throw Error(fmt::format("{}: {}", source, err.what()));
+    }
+  }
+  st.engine.model = st.models.front();
 
   const auto& aggs = need("aggregate");
   auto arr = aggs.as_array();
@@ -357,9 +388,10 @@ Study load_study(const std::string& path) {
 
 std::vector<Task> expand(const Study& st) {
   std::vector<Task> tasks;
-  tasks.reserve(st.classes.size() * st.mass_ratios.size() * st.velocities.size() * st.b_fracs.size() *
+  tasks.reserve(st.classes.size() * st.models.size() * st.mass_ratios.size() * st.velocities.size() * st.b_fracs.size() *
                 static_cast<std::size_t>(st.orientations));
   for (const auto& c : st.classes) {
+   for (const physics::ContactModel model : st.models) {
     const bool from_file = !c.file.empty();
     const std::vector<double> ratios = from_file ? std::vector<double>{0.0} : st.mass_ratios;
     for (double ratio : ratios) {
@@ -376,6 +408,8 @@ std::vector<Task> expand(const Study& st) {
             t.velocity = v;
             t.b_frac = b;
             t.orientation = k;
+            t.model = model;
+            // The seed does not depend on the model: every model sees the same orientations.
             const std::string key = fmt::format("{}|{}|{}|{}|{}", c.name, from_file ? "file" : num(ratio), num(v), num(b), k);
             t.seed = string_seed(st.seed, "task:" + key) | 1ULL;
             auto& s = t.spec;
@@ -384,6 +418,7 @@ std::vector<Task> expand(const Study& st) {
             s.seed = t.seed;
             s.material = st.material;
             s.engine = st.engine;
+            s.engine.model = model;
             s.max_sim_time = st.max_sim_time;
             s.max_wall_seconds = st.max_wall_seconds;
             if (from_file) {
@@ -409,6 +444,7 @@ std::vector<Task> expand(const Study& st) {
         }
       }
     }
+   }
   }
   return tasks;
 }

@@ -6,7 +6,7 @@
 /// the relative velocity v, the aggregate class (its filling factor phi_sigma), the impact
 /// parameter b/b_max (b_max = R_out,1 + R_out,2) and the mass ratio m1/m2, with six orientations
 /// per parameter point. A study file lists these axes; expand() forms their product
-///   class x mass ratio x velocity x b/b_max x orientation
+///   class x contact model x mass ratio x velocity x b/b_max x orientation
 /// in that order. Each task gets a stable id (64-bit FNV-1a hash of its canonical inputs, as 16
 /// hex digits) and a seed derived from the study seed and the task's *values* (not its position),
 /// so adding a velocity to a study does not change the ids or seeds of the existing tasks.
@@ -48,6 +48,7 @@ struct Study {
   std::vector<double> velocities;      // [cm/s]
   std::vector<double> b_fracs;         // b / b_max in [0, 1)
   std::vector<double> mass_ratios;     // m_projectile / m_target in (0, 1]
+  std::vector<physics::ContactModel> models;  // contact-model axis (default: one, pd09 or the material's)
   std::vector<AggregateClass> classes;
 };
 
@@ -60,6 +61,7 @@ struct Task {
   double velocity = 0.0;               // [cm/s]
   double b_frac = 0.0;
   int orientation = 0;
+  physics::ContactModel model = physics::default_contact_model();
   std::uint64_t seed = 0;
   std::size_t n_projectile = 0, n_target = 0;  // 0 when read from files (known after the run)
   collision::CollisionSpec spec;
