@@ -1,11 +1,13 @@
 // Impact-parameter weights and the seed's fits on synthetic distributions with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
 
 #include "sand/core/error.hpp"
+#include "sand/core/rng.hpp"
 #include "sand/recipe/table.hpp"
 #include "sand/study/analysis.hpp"
 
@@ -91,6 +93,61 @@ TEST(Fit, RecoversAKnownPowerLawAndGaussianMoments) {
   double total = 0;
   for (double F : f.F) total += F * std::log(10.0) / 5.0;
   EXPECT_NEAR(total, 1.0, 1e-12);
+}
+
+// Fragments of whole monomer counts m in [1, N/4] drawn from F(m) = f(m) m^2 ~ m^q, i.e. with
+// probability ~ m^(q-2) per integer, plus one large fragment holding the rest of the mass.
+Collision integer_power_law(double q, std::size_t n_total, std::size_t draws, std::uint64_t seed) {
+  Collision c = synthetic(static_cast<double>(n_total));
+  const std::size_t m_max = n_total / 4;
+  std::vector<double> cdf(m_max + 1, 0.0);
+  for (std::size_t m = 1; m <= m_max; ++m) cdf[m] = cdf[m - 1] + std::pow(static_cast<double>(m), q - 2.0);
+  std::vector<double> counts(m_max + 1, 0.0);
+  sand::Rng rng(seed);
+  for (std::size_t k = 0; k < draws; ++k) {
+    const double u = rng.uniform() * cdf[m_max];
+    const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+    counts[static_cast<std::size_t>(it - cdf.begin())] += 1.0;
+  }
+  double small_mass = 0;
+  for (std::size_t m = 1; m <= m_max; ++m) {
+    if (counts[m] == 0) continue;
+    c.fragments.push_back({static_cast<double>(m), 0.5, counts[m]});
+    small_mass += static_cast<double>(m) * counts[m];
+  }
+  // Weighted counts stand for many collisions; the large fragment keeps the mass split.
+  c.fragments.push_back({static_cast<double>(n_total) * 0.6, 0.2, small_mass / (0.4 * static_cast<double>(n_total))});
+  return c;
+}
+
+TEST(Fit, SlopeOfWholeMonomerFragmentsIsUnbiased) {
+  // The binned fit divided each 1/5-decade bin by its nominal width, though the small bins
+  // hold one integer or none: q came out 0.1-0.3 too low (-0.42 for -0.3 at N = 2000).
+  for (const double q : {-0.3, -0.8, -1.5}) {
+    for (const std::size_t n : {200u, 2000u}) {
+      const Collision c = integer_power_law(q, n, 20000, 17 + n);
+      const Fit ml = fit_weighted({&c}, {1.0}, FitOptions{});
+      ASSERT_TRUE(ml.q_fitted);
+      EXPECT_NEAR(ml.q, q, 0.05) << "likelihood, q = " << q << ", N = " << n;
+      // The binned least squares, with the integer-aware widths, is close where every bin is
+      // well filled; for steep slopes its sparse high-mass bins (logs of a few counts, empty
+      // ones skipped) pull it up, which is why the likelihood is the default.
+      FitOptions bins;
+      bins.slope_fit = SlopeFit::bins;
+      const Fit b = fit_weighted({&c}, {1.0}, bins);
+      if (q > -0.5) EXPECT_NEAR(b.q, q, 0.1) << "bins, q = " << q << ", N = " << n;
+    }
+  }
+}
+
+TEST(Fit, SlopeLikelihoodOnExactCounts) {
+  // Expected counts (no noise) of m^(q-2) on [1, 500]: the estimator returns q itself.
+  for (const double q : {-2.0, -0.5, 0.3}) {
+    std::vector<double> counts(501, 0.0);
+    for (std::size_t m = 1; m <= 500; ++m) counts[m] = 1e3 * std::pow(static_cast<double>(m), q - 2.0);
+    EXPECT_NEAR(slope_likelihood(counts), q, 1e-6);
+  }
+  EXPECT_TRUE(std::isnan(slope_likelihood({0.0, 5.0, 0.0, 0.0})));  // one distinct mass
 }
 
 TEST(Fit, TooFewSmallFragmentsGiveQZeroAsTheSeed) {

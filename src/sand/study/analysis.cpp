@@ -103,6 +103,40 @@ Collision collision_from_record(const nlohmann::json& r) {
   return c;
 }
 
+double slope_likelihood(const std::vector<double>& counts) {
+  // Profile log-likelihood of counts n_m ~ Poisson(A m^p), p = q - 2, with A at its optimum
+  // sum(n) / sum(m^p): L(p) = p sum(n_m ln m) - N ln(sum_m m^p). It is concave in p (the second
+  // term is a log-sum-exp), so its maximum is where dL/dp = S1 - N <ln m>_p = 0; found by
+  // bisection on the monotone derivative.
+  std::size_t distinct = 0;
+  double total = 0, s1 = 0;
+  for (std::size_t m = 1; m < counts.size(); ++m) {
+    if (counts[m] > 0) ++distinct;
+    total += counts[m];
+    s1 += counts[m] * std::log(static_cast<double>(m));
+  }
+  if (distinct < 2 || !(total > 0)) return NAN;
+  const std::size_t m_max = counts.size() - 1;
+  auto derivative = [&](double p) {
+    double z = 0, zl = 0;
+    for (std::size_t m = 1; m <= m_max; ++m) {
+      const double lm = std::log(static_cast<double>(m));
+      const double e = std::exp(p * lm);
+      z += e;
+      zl += e * lm;
+    }
+    return s1 - total * zl / z;
+  };
+  double lo = -12.0, hi = 8.0;  // q - 2 from -12 to 8: far beyond any physical slope
+  if (derivative(lo) <= 0) return lo + 2.0;
+  if (derivative(hi) >= 0) return hi + 2.0;
+  for (int it = 0; it < 100 && hi - lo > 1e-10; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (derivative(mid) > 0) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi) + 2.0;
+}
+
 Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<double>& ws, const FitOptions& o) {
   if (cs.size() != ws.size() || cs.empty()) throw Error("fit: no collisions");
   Fit f;
@@ -119,6 +153,7 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
   for (std::size_t k = 0; k < K; ++k) f.bin_x[k] = std::pow(10.0, static_cast<double>(k) / B);
   f.F.assign(K, 0.0);
   std::vector<double> fs(K, 0.0);
+  std::vector<double> small_counts(2, 0.0);  // weighted fragment counts per monomer count
   double m_s = 0, m_g = 0, m_g1 = 0, phi_g = 0, phi_w = 0;
   std::vector<std::pair<double, double>> g;  // (mu, weight*mu) of the Gaussian fragments
   for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -149,6 +184,11 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
       } else {
         m_s += mass;
         fs[bin_of(fr.x)] += mass / dln;
+        const auto m = static_cast<std::size_t>(std::llround(fr.x));
+        if (m >= 1) {
+          if (m >= small_counts.size()) small_counts.resize(m + 1, 0.0);
+          small_counts[m] += w * fr.weight;  // weighted number of fragments of m monomers
+        }
       }
     }
     f.largest_fraction += w * x_max / n;
@@ -158,21 +198,45 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
     f.e_over_nmu_ebr += w * c.e_over_nmu_ebr;
     f.phi_ini += w * c.phi_ini;
   }
-  // Power law: least squares of ln F on ln m over the occupied bins of the small component.
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n_pts = 0;
-  for (std::size_t k = 0; k < K; ++k) {
-    if (fs[k] <= 0) continue;
-    const double lx = std::log(f.bin_x[k]), ly = std::log(fs[k]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-    ++n_pts;
+  // Bin widths for whole monomer counts: the sum of 1/m over the integers a bin holds (its
+  // nominal width ln(10)/B would make the small bins, which hold one integer or none, look
+  // emptier than they are, and bias q low). Non-integer masses (synthetic tests) use dln.
+  std::vector<double> width(K, 0.0);
+  bool integer_masses = true;
+  for (const auto* c : cs)
+    for (const auto& fr : c->fragments) integer_masses = integer_masses && fr.x == std::round(fr.x);
+  if (integer_masses) {
+    for (long m = 1; m <= static_cast<long>(std::llround(n_max)); ++m) width[bin_of(static_cast<double>(m))] += 1.0 / static_cast<double>(m);
+    for (std::size_t k = 0; k < K; ++k) {
+      const double scale = width[k] > 0 ? dln / width[k] : 0.0;
+      f.F[k] *= scale;
+      fs[k] *= scale;
+    }
   }
+  int n_pts = 0;
+  for (std::size_t k = 0; k < K; ++k) n_pts += fs[k] > 0;
   f.q_bins = n_pts;
   if (n_pts >= std::max(2, o.min_bins)) {
-    const double den = n_pts * sxx - sx * sx;
-    if (den > 0) {
-      f.q = (n_pts * sxy - sx * sy) / den;
-      f.q_fitted = true;
+    if (o.slope_fit == SlopeFit::likelihood && integer_masses) {
+      // The power law spans every mass the small component can hold, 1 .. split x N.
+      const auto m_split = static_cast<std::size_t>(std::floor(o.split * n_max));
+      if (small_counts.size() < m_split + 1) small_counts.resize(m_split + 1, 0.0);
+      f.q = slope_likelihood(small_counts);
+      f.q_fitted = std::isfinite(f.q);
+      if (!f.q_fitted) f.q = 0.0;
+    } else {
+      // Least squares of ln F on ln m over the occupied bins of the small component.
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t k = 0; k < K; ++k) {
+        if (fs[k] <= 0) continue;
+        const double lx = std::log(f.bin_x[k]), ly = std::log(fs[k]);
+        sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+      }
+      const double den = n_pts * sxx - sx * sx;
+      if (den > 0) {
+        f.q = (n_pts * sxy - sx * sy) / den;
+        f.q_fitted = true;
+      }
     }
   }
   f.M_r = m_g > 0 ? m_s / m_g : 0.0;

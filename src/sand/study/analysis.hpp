@@ -69,9 +69,16 @@ struct Collision {
 /// Throws sand::Error naming the missing key.
 [[nodiscard]] Collision collision_from_record(const nlohmann::json& record);
 
+/// How q is fitted (docs/study.md, "The slope q").
+enum class SlopeFit {
+  likelihood,  // maximum likelihood of the weighted fragment counts per monomer count (default)
+  bins,        // least squares of ln F over the occupied bins (each normalised by the integers it holds)
+};
+
 struct FitOptions {
   int bins_per_decade = 5;
   int min_bins = 3;          // occupied power-law bins needed to fit q
+  SlopeFit slope_fit = SlopeFit::likelihood;
   double split = 0.25;       // power-law component: m <= split x total mass
   BWeights b_scheme = BWeights::midpoint;
   /// Misses (classification "miss": the aggregates never touch) count as two unchanged
@@ -88,9 +95,18 @@ struct Fit {
   int q_bins = 0;
   double M_r = 0, M_G = 0, sigma_G = 0, phi_ratio = 0, ejected_mass = 0, largest_fraction = 0;
   double e_over_n_ebr = 0, e_over_n_eroll = 0, e_over_nmu_ebr = 0, phi_ini = 0;
-  std::vector<double> bin_x, F;  // bin centres [m0] and the averaged F (mass fraction per ln m)
+  std::vector<double> bin_x, F;  // bin centres [m0] and the averaged F (mass fraction per ln m);
+                                 // a bin's mass is divided by the sum of 1/m over the whole
+                                 // monomer counts m it holds (its width for integer masses),
+                                 // F = 0 where it holds none
   std::size_t collisions = 0;
 };
+
+/// Maximum-likelihood slope q of weighted fragment counts per whole monomer count m in
+/// [1, m_max]: counts ~ Poisson(A m^(q-2)) (F(m) = f(m) m^2 ~ m^q), A profiled out. `counts[m]` is
+/// the weighted number of fragments of m monomers (index 0 unused). Returns NaN when fewer
+/// than two distinct masses are present.
+[[nodiscard]] double slope_likelihood(const std::vector<double>& counts);
 
 /// A weighted set of collisions (weights sum to 1) -> the fit. Exposed for tests with
 /// synthetic distributions.
