@@ -229,6 +229,57 @@ TEST(Analyse, MissesCountAsUnchangedOrAreExcluded) {
   EXPECT_EQ(exc.per_b[1].fit.collisions, 1u);
 }
 
+// What is averaged together must be alike: one contact model, one material, one program
+// version, no fake-runner records among engine ones; unsettled collisions are counted.
+TEST(Analyse, RefusesToMixModelsMaterialsVersionsAndFakeRecords) {
+  auto tagged = [](const std::string& id, const std::string& model, const std::string& git) {
+    json r = record(id, 0.0, 0, {{100, 0.2}});
+    r["task"]["model"] = model;
+    r["program"] = {{"program", "sand"}, {"version", "0.1.0"}, {"git", git}};
+    r["material"] = {{"name", "quartz"}, {"radius", 6e-5}};
+    return r;
+  };
+  auto message = [](const std::vector<json>& rs, const FitOptions& o) {
+    try {
+      (void)analyse(rs, o);
+    } catch (const sand::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::vector<json> two_models = {tagged("1", "jkr", "abc"), tagged("2", "break-scaled", "abc")};
+  EXPECT_NE(message(two_models, FitOptions{}).find("2 contact models (break-scaled, jkr); choose one with --model"),
+            std::string::npos)
+      << message(two_models, FitOptions{});
+  FitOptions pick;
+  pick.model = "jkr";
+  EXPECT_EQ(analyse(two_models, pick).records, 1u);
+  pick.model = "first-contact";
+  EXPECT_NE(message(two_models, pick).find("no record of that model"), std::string::npos);
+
+  const std::vector<json> two_versions = {tagged("1", "jkr", "abc"), tagged("2", "jkr", "def")};
+  EXPECT_NE(message(two_versions, FitOptions{}).find("2 program versions"), std::string::npos);
+  FitOptions mixed;
+  mixed.allow_mixed_versions = true;
+  EXPECT_EQ(analyse(two_versions, mixed).records, 2u);
+
+  std::vector<json> two_materials = {tagged("1", "jkr", "abc"), tagged("2", "jkr", "abc")};
+  two_materials[1]["material"]["name"] = "ice";
+  EXPECT_NE(message(two_materials, FitOptions{}).find("2 materials"), std::string::npos);
+
+  std::vector<json> with_fake = {tagged("1", "jkr", "abc"), tagged("2", "jkr", "abc")};
+  with_fake[1]["fake"] = true;
+  EXPECT_NE(message(with_fake, FitOptions{}).find("fake"), std::string::npos);
+
+  std::vector<json> unsettled = {tagged("1", "jkr", "abc"), tagged("2", "jkr", "abc")};
+  unsettled[1]["task"]["orientation"] = 1;
+  unsettled[1]["settled"] = false;
+  const Analysis a = analyse(unsettled, FitOptions{});
+  ASSERT_EQ(a.averaged.size(), 1u);
+  EXPECT_EQ(a.averaged[0].unsettled, 1u);
+  EXPECT_EQ(a.per_b[0].unsettled, 1u);
+}
+
 TEST(Analyse, WritesRecipeTablesThatLoadAndCompareToThemselves) {
   std::vector<json> rs;
   int id = 0;

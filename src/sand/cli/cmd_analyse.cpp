@@ -31,6 +31,9 @@ struct AnalyseArgs {
   std::string out_dir, compare, b_scheme = "midpoint";
   int bins_per_decade = 5, min_bins = 3;
   bool exclude_misses = false;
+  std::string model;               // "" = the results must hold one contact model
+  bool allow_mixed_versions = false;
+  std::string slope_fit = "likelihood";
   double split = 0.25;
 };
 
@@ -39,13 +42,14 @@ std::string fmt_num(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", 
 std::string csv_text(const study::Analysis& a) {
   std::string s =
       "class,phi_axis,mass_ratio,velocity_cm_s,b_frac,collisions,E_over_N_Ebr,E_over_N_Eroll,E_over_Nmu_Ebr,phi_ini,q,"
-      "q_fitted,M_r,M_G,sigma_G,phi_ratio,ejected_mass,largest_fraction\n";
+      "q_fitted,M_r,M_G,sigma_G,phi_ratio,ejected_mass,largest_fraction,unsettled_share\n";
   auto row = [&](const study::Point& p) {
     const auto& f = p.fit;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.class_name, p.phi_axis, p.mass_ratio,
+    const double unsettled = f.collisions ? static_cast<double>(p.unsettled) / static_cast<double>(f.collisions) : 0.0;
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.class_name, p.phi_axis, p.mass_ratio,
                      p.velocity, p.b_frac < 0 ? std::string("avg") : fmt::format("{}", p.b_frac), f.collisions,
                      f.e_over_n_ebr, f.e_over_n_eroll, f.e_over_nmu_ebr, f.phi_ini, f.q, f.q_fitted ? 1 : 0, f.M_r,
-                     f.M_G, f.sigma_G, f.phi_ratio, f.ejected_mass, f.largest_fraction);
+                     f.M_G, f.sigma_G, f.phi_ratio, f.ejected_mass, f.largest_fraction, unsettled);
   };
   for (const auto& p : a.averaged) row(p);
   for (const auto& p : a.per_b) row(p);
@@ -55,19 +59,23 @@ std::string csv_text(const study::Analysis& a) {
 std::string text_summary(const study::Analysis& a) {
   std::string s = fmt::format("{} collisions, {} b-averaged points{}\n", a.records, a.averaged.size(),
                               a.duplicates ? fmt::format(" ({} duplicate lines ignored)", a.duplicates) : "");
-  s += fmt::format("{:<14} {:>6} {:>7} {:>9} {:>10} {:>6} {:>9} {:>7} {:>7} {:>7} {:>8} {:>7}\n", "class", "phi", "m1/m2",
-                   "v[cm/s]", "E/(NEbr)", "q", "M_r", "M_G", "sig_G", "phi/phi0", "ejected", "largest");
+  s += fmt::format("{:<14} {:>6} {:>7} {:>9} {:>10} {:>6} {:>9} {:>7} {:>7} {:>7} {:>8} {:>7} {:>9}\n", "class", "phi", "m1/m2",
+                   "v[cm/s]", "E/(NEbr)", "q", "M_r", "M_G", "sig_G", "phi/phi0", "ejected", "largest", "unsettled");
   for (const auto& p : a.averaged) {
     const auto& f = p.fit;
-    s += fmt::format("{:<14} {:>6} {:>7} {:>9} {:>10} {:>6} {:>9} {:>7} {:>7} {:>7} {:>8} {:>7}{}\n", p.class_name,
+    s += fmt::format("{:<14} {:>6} {:>7} {:>9} {:>10} {:>6} {:>9} {:>7} {:>7} {:>7} {:>8} {:>7} {:>9}{}\n", p.class_name,
                      fmt_num(p.phi_axis), fmt_num(p.mass_ratio), fmt_num(p.velocity), fmt_num(f.e_over_n_ebr),
                      f.q_fitted ? fmt::format("{:.2f}", f.q) : std::string("0*"), fmt_num(f.M_r), fmt_num(f.M_G),
                      fmt_num(f.sigma_G), fmt_num(f.phi_ratio), fmt_num(f.ejected_mass), fmt_num(f.largest_fraction),
-                     p.orientations_min != p.orientations_max ? "  (uneven orientations)" : "");
+                     fmt::format("{}/{}", p.unsettled, f.collisions), p.orientations_min != p.orientations_max ? "  (uneven orientations)" : "");
   }
   std::size_t misses = 0;
   for (const auto& p : a.averaged) misses += p.misses;
+  std::size_t unsettled = 0;
+  for (const auto& p : a.averaged) unsettled += p.unsettled;
   s += "q = 0* : too few small fragments to fit a slope (the seed's convention)\n";
+  s += fmt::format("settled: {} of {} collisions ({:.0f}%); an unsettled one stopped at a time limit\n", a.records - unsettled,
+                   a.records, a.records ? 100.0 * static_cast<double>(a.records - unsettled) / static_cast<double>(a.records) : 100.0);
   if (misses) s += fmt::format("{} collisions missed (classification \"miss\"); see --exclude-misses\n", misses);
   return s;
 }
@@ -98,6 +106,14 @@ void run(const AnalyseArgs& a) {
   o.min_bins = a.min_bins;
   o.split = a.split;
   o.exclude_misses = a.exclude_misses;
+  o.model = a.model;
+  o.allow_mixed_versions = a.allow_mixed_versions;
+  if (a.slope_fit == "likelihood")
+    o.slope_fit = study::SlopeFit::likelihood;
+  else if (a.slope_fit == "bins")
+    o.slope_fit = study::SlopeFit::bins;
+  else
+    throw Error(fmt::format("--slope-fit: expected likelihood or bins, got '{}'", a.slope_fit));
   if (a.b_scheme == "midpoint")
     o.b_scheme = study::BWeights::midpoint;
   else if (a.b_scheme == "trapezoid")
@@ -123,7 +139,10 @@ void run(const AnalyseArgs& a) {
                         {"min_bins", o.min_bins},
                         {"split", o.split},
                         {"b_weights", a.b_scheme},
-                        {"exclude_misses", o.exclude_misses}}},
+                        {"exclude_misses", o.exclude_misses},
+                        {"model", o.model},
+                        {"slope_fit", a.slope_fit},
+                        {"allow_mixed_versions", o.allow_mixed_versions}}},
                       {"collisions", an.records},
                       {"duplicates", an.duplicates}};
   j["points"] = nlohmann::json::array();
@@ -185,6 +204,11 @@ void register_analyse(CLI::App& app) {
   cmd->add_option("--min-bins", a->min_bins, "occupied small-fragment bins needed to fit q (else q = 0)")->check(CLI::Range(2, 1000));
   cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--b-weights", a->b_scheme, "impact-parameter weights: midpoint (rings between samples) or trapezoid");
+  cmd->add_option("--model", a->model, "analyse only the records of this contact model (needed when the results hold several)");
+  cmd->add_flag("--allow-mixed-versions", a->allow_mixed_versions,
+                "accept records written by different program versions (refused by default)");
+  cmd->add_option("--slope-fit", a->slope_fit,
+                  "how q is fitted: likelihood (counts per monomer count, default) or bins (least squares of ln F)");
   cmd->add_flag("--exclude-misses", a->exclude_misses,
                 "drop collisions that missed (classification \"miss\") and renormalise the weights over the hits "
                 "(default: a miss counts as two unchanged aggregates)");

@@ -66,6 +66,14 @@ Collision collision_from_record(const nlohmann::json& r) {
   c.b_frac = num_or(t, "b_frac", 0.0);
   c.orientation = t.value("orientation", 0);
   c.miss = r.contains("classification") && r["classification"].is_string() && r["classification"] == "miss";
+  c.settled = !r.contains("settled") || !r["settled"].is_boolean() || r["settled"].get<bool>();
+  c.fake = r.contains("fake") && r["fake"].is_boolean() && r["fake"].get<bool>();
+  if (t.contains("model") && t["model"].is_string()) c.model = t["model"].get<std::string>();
+  else if (r.contains("model") && r["model"].is_object()) c.model = r["model"].value("name", std::string());
+  if (r.contains("program") && r["program"].is_object())
+    c.version = r["program"].value("version", std::string("?")) + " (" + r["program"].value("git", std::string("?")) + ")";
+  if (r.contains("material") && r["material"].is_object())
+    c.material = fmt::format("{} {:.6g}", r["material"].value("name", std::string("?")), num_or(r["material"], "radius", NAN));
   c.n1 = num_or(r, "N1", num_or(t, "N1", NAN));
   c.n2 = num_or(r, "N2", num_or(t, "N2", NAN));
   if (!std::isfinite(c.n1) || !std::isfinite(c.n2) || c.n1 <= 0 || c.n2 <= 0)
@@ -207,9 +215,13 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
     for (const auto& fr : c->fragments) integer_masses = integer_masses && fr.x == std::round(fr.x);
   if (integer_masses) {
     for (long m = 1; m <= static_cast<long>(std::llround(n_max)); ++m) width[bin_of(static_cast<double>(m))] += 1.0 / static_cast<double>(m);
+    // Only the bins of the small-fragment range (upper edge at most split x N) take the
+    // integer widths: the large fragments are few and far apart, and there F keeps the nominal
+    // width (so that the large component is not inflated in a bin holding a handful of integers).
+    const double edge_factor = std::pow(10.0, 0.5 / B);
     for (std::size_t k = 0; k < K; ++k) {
       const double scale = width[k] > 0 ? dln / width[k] : 0.0;
-      f.F[k] *= scale;
+      if (f.bin_x[k] * edge_factor <= o.split * n_max) f.F[k] *= scale;
       fs[k] *= scale;
     }
   }
@@ -248,6 +260,40 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
   return f;
 }
 
+std::vector<Collision> select_compatible(std::vector<Collision> cs, const FitOptions& o) {
+  auto values = [&](auto get) {
+    std::set<std::string> v;
+    for (const auto& c : cs) v.insert(get(c));
+    return v;
+  };
+  auto list = [](const std::set<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : x);
+    return out;
+  };
+  const auto fakes = values([](const Collision& c) { return std::string(c.fake ? "fake" : "engine"); });
+  if (fakes.size() > 1) throw Error("analyse: the results mix fake-runner records with engine records; analyse them apart");
+  if (!o.model.empty()) {
+    std::vector<Collision> keep;
+    for (auto& c : cs)
+      if (c.model == o.model) keep.push_back(std::move(c));
+    if (keep.empty()) throw Error(fmt::format("analyse: --model {}: no record of that model", o.model));
+    cs = std::move(keep);
+  }
+  const auto models = values([](const Collision& c) { return c.model; });
+  if (models.size() > 1)
+    throw Error(fmt::format("analyse: the results hold {} contact models ({}); choose one with --model", models.size(), list(models)));
+  const auto materials = values([](const Collision& c) { return c.material; });
+  if (materials.size() > 1)
+    throw Error(fmt::format("analyse: the results hold {} materials ({}); analyse them apart", materials.size(), list(materials)));
+  const auto versions = values([](const Collision& c) { return c.version; });
+  if (versions.size() > 1 && !o.allow_mixed_versions)
+    throw Error(fmt::format("analyse: the results were written by {} program versions ({}); rerun them with one, or pass "
+                            "--allow-mixed-versions",
+                            versions.size(), list(versions)));
+  return cs;
+}
+
 Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o) {
   Analysis a;
   std::vector<Collision> cs;
@@ -260,6 +306,7 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
     }
     cs.push_back(std::move(c));
   }
+  cs = select_compatible(std::move(cs), o);
   a.records = cs.size();
   // Column axis of a class (at a mass ratio): the nominal phi, else the mean measured phi_ini.
   std::map<std::string, std::pair<double, int>> phi_sum;
@@ -288,6 +335,7 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
       base.orientations_min = std::min(base.orientations_min, list.size());
       base.orientations_max = std::max(base.orientations_max, list.size());
       for (const auto* c : list) base.misses += c->miss ? 1 : 0;
+      for (const auto* c : list) base.unsettled += c->settled ? 0 : 1;
     }
     base.b_values = bvals;
     const std::vector<double> wb = b_weights(bvals, o.b_scheme);
@@ -307,6 +355,8 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
       pb.orientations_min = pb.orientations_max = n_all;
       pb.misses = 0;
       for (const auto* c : list) pb.misses += c->miss ? 1 : 0;
+      pb.unsettled = 0;
+      for (const auto* c : list) pb.unsettled += c->settled ? 0 : 1;
       pb.fit = fit_weighted(used, w1, o);
       a.per_b.push_back(std::move(pb));
       // A miss has weight zero; the hits at b keep theirs (w_b / orientations at b).
@@ -337,6 +387,7 @@ nlohmann::json point_json(const Point& p) {
                       {"orientations_max", p.orientations_max},
                       {"collisions", f.collisions},
                       {"misses", p.misses},
+                      {"unsettled", p.unsettled},
                       {"E_over_N_Ebr", fin(f.e_over_n_ebr)},
                       {"E_over_N_Eroll", fin(f.e_over_n_eroll)},
                       {"E_over_Nmu_Ebr", fin(f.e_over_nmu_ebr)},

@@ -62,12 +62,18 @@ struct Collision {
   double phi_ini = 0;        // (N1 phi1 + N2 phi2) / (N1 + N2)
   double e_over_n_ebr = 0, e_over_n_eroll = 0, e_over_nmu_ebr = 0;
   bool miss = false;         // classification "miss"
+  bool settled = true;       // false: stopped at a time limit (the fragments are the state then)
+  bool fake = false;         // made by the fake runner (pipeline tests), not the engine
+  std::string model;         // contact-model preset ("" in records older than the presets)
+  std::string version;       // program version and git revision that wrote the record
+  std::string material;      // material name and radius, e.g. "quartz 6e-05"
   std::vector<Fragment> fragments;
   [[nodiscard]] double n_total() const { return n1 + n2; }
 };
 
 /// Throws sand::Error naming the missing key.
 [[nodiscard]] Collision collision_from_record(const nlohmann::json& record);
+
 
 /// How q is fitted (docs/study.md, "The slope q").
 enum class SlopeFit {
@@ -86,7 +92,17 @@ struct FitOptions {
   /// pre-impact mass bin") or are dropped, the weights renormalised over the hits (exclude:
   /// the seed's "exclude missed collisions" of the local recipe).
   bool exclude_misses = false;
+  /// Records of one contact model only ("" = the results must hold a single model).
+  std::string model;
+  /// Accept records written by different program versions (default: refused).
+  bool allow_mixed_versions = false;
 };
+
+/// Checks that a set of collisions may be averaged together and keeps those of the requested
+/// model: refuses (sand::Error, naming what differs and the values) fake-engine records mixed
+/// with real ones, several materials, several program versions (unless allowed) and several
+/// contact models when none is chosen.
+[[nodiscard]] std::vector<Collision> select_compatible(std::vector<Collision> collisions, const FitOptions& options);
 
 /// The fitted quantities of one averaged distribution.
 struct Fit {
@@ -123,6 +139,7 @@ struct Point {
   std::vector<double> b_values;  // the b values present
   std::size_t orientations_min = 0, orientations_max = 0;
   std::size_t misses = 0;        // collisions that missed (dropped if exclude_misses)
+  std::size_t unsettled = 0;     // collisions that stopped at a time limit
   Fit fit;
 };
 
