@@ -8,6 +8,7 @@
 #include "sand/collision/setup.hpp"
 #include "sand/collision/source_spec.hpp"
 #include "sand/core/error.hpp"
+#include "sand/core/quaternion.hpp"
 
 using namespace sand;
 using namespace sand::collision;
@@ -152,4 +153,48 @@ TEST(SourceSpec, RejectsBadSpecs) {
   EXPECT_THROW((void)parse_source("tpca:n=2.5"), Error);
   EXPECT_THROW((void)parse_source("tpca:colour=red"), Error);
   EXPECT_THROW((void)parse_source("tpca:n=nan"), Error);
+}
+
+namespace {
+
+FragmentMotion moving(Vec3 centre, Vec3 velocity, double extent) {
+  FragmentMotion f;
+  f.n = 10;
+  f.centre = centre;
+  f.velocity = velocity;
+  f.extent = extent;
+  return f;
+}
+
+}  // namespace
+
+TEST(Settling, PairsThatCanMeetCountOnlyApproachesWithinTheHorizon) {
+  // Head on: 10 apart, reach 1 + 1 + 0.5, closing at 2 per unit time: they come within reach at
+  // t = (10 - 2.5) / 2 = 3.75.
+  const std::vector<FragmentMotion> head_on = {moving({0, 0, 0}, {1, 0, 0}, 1), moving({10, 0, 0}, {-1, 0, 0}, 1)};
+  EXPECT_EQ(pairs_that_can_meet(head_on, 0.5, 3.8), 1u);
+  EXPECT_EQ(pairs_that_can_meet(head_on, 0.5, 3.7), 0u);
+  // Receding, even with overlapping extents: never.
+  const std::vector<FragmentMotion> apart = {moving({0, 0, 0}, {-1, 0, 0}, 3), moving({1, 0, 0}, {1, 0, 0}, 3)};
+  EXPECT_EQ(pairs_that_can_meet(apart, 0.5, 1e9), 0u);
+  // Passing 5 apart with a reach of 2.5: never.
+  const std::vector<FragmentMotion> wide = {moving({0, 0, 0}, {1, 0, 0}, 1), moving({10, 5, 0}, {-1, 0, 0}, 1)};
+  EXPECT_EQ(pairs_that_can_meet(wide, 0.5, 1e9), 0u);
+  // Approaching and already within reach: now.
+  const std::vector<FragmentMotion> close = {moving({0, 0, 0}, {1, 0, 0}, 1), moving({2, 0, 0}, {-1, 0, 0}, 1)};
+  EXPECT_EQ(pairs_that_can_meet(close, 0.5, 0.0), 1u);
+}
+
+TEST(Settling, BodyFramePhiDoesNotChangeWhenTheFragmentTurns) {
+  const double a = 1.0;
+  std::vector<Vec3> x = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {4, 2, 0}, {4, 2, 2}, {6, 2, 2}, {1, 1.7, 0.3}};
+  const double phi = body_frame_phi(x, a);
+  EXPECT_GT(phi, 0.0);
+  EXPECT_LT(phi, 1.0);
+  const Quaternion q = normalized(Quaternion{0.3, -0.5, 0.7, 0.2});
+  std::vector<Vec3> turned;
+  for (const auto& p : x) turned.push_back(rotate(q, p) + Vec3{5, -3, 1});
+  EXPECT_NEAR(body_frame_phi(turned, a), phi, 1e-9 * phi);
+  // A sphere of one monomer: sigma = pi a^2, phi = 1.
+  EXPECT_NEAR(body_frame_phi(std::vector<Vec3>{{1, 2, 3}}, a), 1.0, 1e-12);
 }

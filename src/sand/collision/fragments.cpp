@@ -130,7 +130,17 @@ double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_
     s += r * r.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s);
-  const Eigen::Matrix3d axes = es.eigenvectors();  // columns: principal axes
+  Eigen::Matrix3d axes = es.eigenvectors();  // columns: principal axes
+  // Each axis's sign from the fragment itself (positive third moment along it), so that a
+  // turned copy gets the same body-frame coordinates, not a mirror image.
+  for (int k = 0; k < 3; ++k) {
+    double m3 = 0.0;
+    for (const auto& p : x) {
+      const double t = axes(0, k) * (p.x - c.x) + axes(1, k) * (p.y - c.y) + axes(2, k) * (p.z - c.z);
+      m3 += t * t * t;
+    }
+    if (m3 < 0.0) axes.col(k) *= -1.0;
+  }
   aggregate::Aggregate body;
   body.monomer_radius = monomer_radius;
   body.positions.reserve(n);
