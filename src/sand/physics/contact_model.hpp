@@ -37,7 +37,7 @@ struct ContactModelInfo {
 /// Every preset, in a fixed order (the aliases, such as pd09, are not in it).
 [[nodiscard]] std::span<const ContactModelInfo> contact_models();
 /// The preset the calibration at N = 1000 picked (docs/calibration.md); `pd09` names it.
-[[nodiscard]] constexpr ContactModel default_contact_model() { return ContactModel::first_contact; }
+[[nodiscard]] constexpr ContactModel default_contact_model() { return ContactModel::first_contact_every; }
 [[nodiscard]] std::string_view name(ContactModel model);
 /// A preset by name, or the alias "pd09"; throws sand::Error naming `where` and listing the
 /// names for anything else.

@@ -78,7 +78,7 @@ struct System::Impl {
 
   EnergyBudget dissipated;  // only the dissipated_* fields are used
   std::uint64_t made = 0, broken = 0, refused = 0;
-  double event_residual = 0;  // event energy that could not be removed (pair motion too slow) [erg]
+  double event_residual = 0;  // event energy not yet removed (the pairs moved too slowly), carried to later events [erg]
   bool list_valid = false, forces_valid = false, non_finite = false;
   double relax_rate = 0;
   // Per thread: the monomers its pairs read and the pairs its monomers sum that belong to
@@ -421,10 +421,14 @@ void System::Impl::process_events(bool correct_events) {
       const std::uint32_t i = pairs.i[k], j = pairs.j[k];
       const Vec3 nc = normalized(x[i] - x[j]);
       if (opt.event_energy_correction && correct_events) {
-        const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, pairs.event_energy[k]);
+        // Energy made up at an event whose pair moves too slowly to give it back is carried
+        // over and taken at the next events that can pay it (events are processed in pair
+        // order by one thread, so this does not depend on the thread count).
+        const double want = pairs.event_energy[k] + event_residual;
+        const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, want);
         v[i] += imp.dv1;
         v[j] += imp.dv2;
-        event_residual += pairs.event_energy[k] - imp.dissipated;
+        event_residual = want - imp.dissipated;
       }
       if (ev != kCreated) {
         ++broken;
