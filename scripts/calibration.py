@@ -103,8 +103,9 @@ def main(argv):
             p(f"| {v / 100:g} | {e:.3g} | {b:g} | " + " | ".join(cells) + f" | {seed} |")
     # Scores against the seed's tables with our two-b average.
     p("\n### Score against the seed's tables (two-b average; lower is closer)\n")
-    p("| model | RMS log10 M_r | RMS M_G | RMS phi/phi_ini | head-on pca at 3.66 N E_br, largest (seed ~0.15) |")
-    p("|---|---|---|---|---|")
+    p("| model | RMS log10 M_r | RMS M_G | RMS phi/phi_ini | head-on pca at 3.66 N E_br: largest (seed ~0.15), q (seed ~-1) "
+      "| head-on pca at 0.229 / 0.915 N E_br: q (seed ~-0.3 up to N E_br) | head-on at 0.129 N E_br: largest tpca / pca (seed: onset of erosion, ~1) |")
+    p("|---|---|---|---|---|---|---|")
     for m in models:
         dr, dg, dp = [], [], []
         for pt in per[m]["avg"]:
@@ -120,8 +121,13 @@ def main(argv):
                 dp.append(pt["phi_ratio"] - sp)
         rms = lambda xs: math.sqrt(sum(x * x for x in xs) / len(xs)) if xs else float("nan")
         head = [pt for pt in per[m]["per_b"] if pt["class"] == "pca" and pt["b_frac"] == 0 and abs(pt["velocity"] - 400) < 1]
-        hs = f"{head[0]['largest_fraction']:.2f}" if head else "-"
-        p(f"| {m} | {rms(dr):.2f} | {rms(dg):.3f} | {rms(dp):.3f} | {hs} |")
+        hs = f"{head[0]['largest_fraction']:.2f}, {head[0]['q']:.2f}" if head else "-"
+        def head_on(cls, v):
+            pts = [pt for pt in per[m]["per_b"] if pt["class"] == cls and pt["b_frac"] == 0 and abs(pt["velocity"] - v) < 1]
+            return pts[0] if pts else None
+        qs = " / ".join(f"{pt['q']:.2f}" if pt else "-" for pt in (head_on("pca", 100), head_on("pca", 200)))
+        onset = " / ".join(f"{pt['largest_fraction']:.2f}" if pt else "-" for pt in (head_on("tpca-df2", 75), head_on("pca", 75)))
+        p(f"| {m} | {rms(dr):.2f} | {rms(dg):.3f} | {rms(dp):.3f} | {hs} | {qs} | {onset} |")
     s = "\n".join(text) + "\n"
     if out:
         open(out, "w").write(s)

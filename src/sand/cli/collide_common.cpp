@@ -69,6 +69,8 @@ int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
   std::printf("collision: N1 = %zu (phi_sigma %.3f), N2 = %zu (phi_sigma %.3f), v = %.4g cm/s, b = %.3g b_max\n",
               r["N1"].get<std::size_t>(), r["projectile_phi_sigma"].get<double>(), r["N2"].get<std::size_t>(),
               r["target_phi_sigma"].get<double>(), spec.velocity, spec.b_frac);
+  std::printf("contact model: %s%s (docs/contact-models.md)\n", r["model"]["name"].get<std::string>().c_str(),
+              spec.engine.model == physics::default_contact_model() ? " (pd09, the default)" : "");
   std::printf("impact energy E = %.4g erg = %.4g N E_br = %.4g N E_roll\n", r["E"].get<double>(),
               r["E_over_N_Ebr"].get<double>(), r["E_over_N_Eroll"].get<double>());
   std::printf("outcome: %s, %zu fragment(s), largest holds %.1f%% of the mass (phi_sigma %.3f)\n",
@@ -78,11 +80,12 @@ int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
               r["settle_reason"].get<std::string>().c_str(), r["sim_time"].get<double>(),
               static_cast<unsigned long long>(r["steps"].get<std::uint64_t>()), r["dt"].get<double>(),
               r["timing"]["wall_seconds"].get<double>());
-  std::printf("energy [erg]: rolling %.3g, sliding %.3g, twisting %.3g, breaking %.3g, first contact %.3g; "
-              "budget closes to %.1e of E\n",
+  std::printf("energy [erg]: rolling %.3g, sliding %.3g, twisting %.3g, breaking %.3g (+ %.3g break cost), "
+              "first contact %.3g; budget closes to %.1e of E\n",
               e["dissipated_rolling"].get<double>(), e["dissipated_sliding"].get<double>(),
               e["dissipated_twisting"].get<double>(), e["dissipated_breaking"].get<double>(),
-              e["dissipated_first_contact"].get<double>(), e["closure"].get<double>());
+              e["dissipated_breaking_extra"].get<double>(), e["dissipated_first_contact"].get<double>(),
+              e["closure"].get<double>());
   if (!o.out_dir.empty()) std::printf("wrote %s/collision.json%s\n", o.out_dir.c_str(),
                                       spec.pictures_prefix.empty() ? "" : " and the pictures");
   return 0;
