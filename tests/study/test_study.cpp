@@ -149,10 +149,60 @@ TEST(Study, BadValuesNameKeyLineAndValue) {
 
 TEST(Study, ShippedStudyFilesParse) {
   for (const char* f : {"/data/studies/tiny.toml", "/data/studies/seed-global-reduced.toml", "/data/studies/fake.toml",
-                        "/data/studies/seed-global-quick.toml", "/data/studies/seed-local-reduced.toml"}) {
+                        "/data/studies/seed-global-quick.toml", "/data/studies/seed-local-reduced.toml",
+                        "/data/studies/calibration-n1000.toml", "/data/studies/seed-global-n1000.toml",
+                        "/data/studies/seed-local-n1000.toml"}) {
     const auto st = sand::study::load_study(std::string(SAND_SOURCE_DIR) + f);
     EXPECT_FALSE(expand(st).empty()) << f;
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Study, ModelsAxisComparesPresetsOnTheSameCollisions) {
+  const std::string with_models =
+      std::string(R"(models = ["jkr", "break-scaled"]
+)") + kStudy;
+  const auto one = expand(parse_study(kStudy, "s.toml"));
+  const auto two = expand(parse_study(with_models, "s.toml"));
+  ASSERT_EQ(two.size(), 2 * one.size());
+  std::set<std::string> ids;
+  for (const auto& t : two) ids.insert(t.id);
+  EXPECT_EQ(ids.size(), two.size());  // the model is part of the id
+  // class x model x ratio x v x b x orientation: within a class the first model's tasks come
+  // first; each task of the second model has the seed and aggregates of the matching first one.
+  const std::size_t per_class_model = one.size() / 2;  // two classes in kStudy
+  for (std::size_t k = 0; k < per_class_model; ++k) {
+    const auto& a = two[k];
+    const auto& b = two[per_class_model + k];
+    EXPECT_EQ(a.model, sand::physics::ContactModel::jkr);
+    EXPECT_EQ(b.model, sand::physics::ContactModel::break_scaled);
+    EXPECT_EQ(b.spec.engine.model, sand::physics::ContactModel::break_scaled);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.spec.target.generator.seed, b.spec.target.generator.seed);
+    EXPECT_EQ(a.seed, one[k].seed);  // and the same as without the axis
+  }
+  // Default: one model, pd09.
+  for (const auto& t : one) EXPECT_EQ(t.model, sand::physics::default_contact_model());
+}
+
+TEST(Study, ModelErrorsNameTheKey) {
+  EXPECT_NE(error_of(std::string(R"(models = ["jkr", "nope"]
+)") + kStudy).find("models[1]"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(R"(models = ["pd09", "first-contact-every"]
+)") + kStudy).find("listed twice"),
+            std::string::npos)
+      << "pd09 names first-contact-every";
+  EXPECT_NE(error_of(std::string(R"(models = ["jkr"]
+)") + kStudy + "\n[engine]\nmodel = \"jkr\"\n").find("not both"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kStudy) + "\n[engine]\nmodel = \"soft\"\n").find("unknown contact model 'soft'"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kStudy) + "\n[engine]\nfirst_contact_dissipation = false\n").find("first_contact_dissipation"),
+            std::string::npos);
 }
 
 }  // namespace
