@@ -10,6 +10,8 @@
 #include <string>
 
 #include "sand/core/error.hpp"
+#include "sand/physics/contact_model.hpp"
+#include "sand/study/analysis.hpp"
 #include "sand/study/results.hpp"
 #include "sand/study/study.hpp"
 #include "sand/study/sweep.hpp"
@@ -155,3 +157,27 @@ TEST(Sweep, ThreadPoolRunsEveryTaskOnceAndResumes) {
 }
 
 }  // namespace
+
+// The committed calibration study (docs/calibration.md) parses, holds every preset's 32
+// collisions from one program version, and supports the choice of the default: at the seed's
+// benchmark point (head-on PCA at 3.66 N E_br, largest fragment ~15% in the seed) pd09 keeps
+// 5-30% of the mass in the largest fragment, break-scaled more than half, first-contact less.
+TEST(CommittedResults, CalibrationStudyParsesAndSupportsTheDefault) {
+  const auto records = sand::study::read_results(std::string(SAND_SOURCE_DIR) + "/data/studies/results/calibration-n1000.jsonl");
+  ASSERT_EQ(records.size(), 128u);
+  auto largest_head_on = [&](const std::string& model) {
+    sand::study::FitOptions o;
+    o.model = model;
+    const auto a = sand::study::analyse(records, o);
+    EXPECT_EQ(a.records, 32u) << model;
+    for (const auto& p : a.per_b)
+      if (p.class_name == "pca" && p.b_frac == 0.0 && p.velocity == 400.0) return p.fit.largest_fraction;
+    ADD_FAILURE() << model << ": no head-on pca point at 4 m/s";
+    return -1.0;
+  };
+  const double pd09 = largest_head_on(std::string(sand::physics::name(sand::physics::default_contact_model())));
+  EXPECT_GT(pd09, 0.05);
+  EXPECT_LT(pd09, 0.30);
+  EXPECT_GT(largest_head_on("break-scaled"), 0.5);
+  EXPECT_LT(largest_head_on("first-contact"), 0.1);
+}
