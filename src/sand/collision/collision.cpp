@@ -20,6 +20,8 @@ namespace sand::collision {
 namespace {
 
 nlohmann::json source_json(const AggregateSource& s) {
+  if (s.monomers) return {{"in_memory", true}, {"n", s.monomers->size()}, {"monomer_radius", s.monomers->monomer_radius},
+                          {"info", s.monomers->info}};
   if (!s.file.empty()) return {{"file", s.file}};
   const auto& g = s.generator;
   return {{"method", g.method}, {"n", g.n}, {"df", g.df}, {"kf", g.kf}, {"monomer_radius", g.monomer_radius},
@@ -110,7 +112,9 @@ nlohmann::json to_json(const CollisionSpec& spec) {
           {"max_wall_seconds", spec.max_wall_seconds}};
 }
 
-nlohmann::json collide(const CollisionSpec& spec) {
+nlohmann::json collide(const CollisionSpec& spec) { return collide(spec, CollideHooks{}); }
+
+nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto wall_seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -169,6 +173,7 @@ nlohmann::json collide(const CollisionSpec& spec) {
   const physics::EnergyBudget initial = sys.energy();
   const Vec3 p0 = sys.momentum(), l0 = sys.angular_momentum();
   const std::uint64_t made0 = sys.contacts_made(), broken0 = sys.contacts_broken();
+  if (hooks.initial_positions) hooks.initial_positions->assign(sys.positions().begin(), sys.positions().end());
 
   std::ofstream frames;
   if (!spec.frames_file.empty()) {
@@ -289,6 +294,10 @@ nlohmann::json collide(const CollisionSpec& spec) {
         settle_reason = "not settled: simulated-time limit reached";
         break;
       }
+      if (hooks.progress && !hooks.progress(t, max_time)) {
+        settle_reason = "not settled: stopped by the caller";
+        break;
+      }
       if (spec.max_wall_seconds > 0.0 && wall_seconds() >= spec.max_wall_seconds) {
         settle_reason = "not settled: wall-clock limit reached";
         break;
@@ -338,6 +347,14 @@ nlohmann::json collide(const CollisionSpec& spec) {
       final_shape.phi_sigma = s.phi_sigma;
       final_shape.gyration = gyration_eigenvalues(piece.positions);
     }
+  }
+  if (hooks.final_positions) hooks.final_positions->assign(x.begin(), x.end());
+  if (hooks.final_velocities) hooks.final_velocities->assign(sys.velocities().begin(), sys.velocities().end());
+  if (hooks.fragment_of) {
+    std::vector<int> rank(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) rank[order[k]] = static_cast<int>(k);
+    hooks.fragment_of->resize(n);
+    for (std::size_t i = 0; i < n; ++i) (*hooks.fragment_of)[i] = rank[static_cast<std::size_t>(labels[i])];
   }
   ClassifyInput ci;
   ci.n_total = n;

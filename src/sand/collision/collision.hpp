@@ -4,8 +4,10 @@
 /// a JSON record (one line of a sweep's results file); its keys are documented in
 /// docs/collision.md.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,8 @@ namespace sand::collision {
 struct AggregateSource {
   std::string file;                    // extended XYZ; used when not empty
   aggregate::GeneratorSpec generator;  // used when file is empty
+  /// In memory (library callers such as the Python package); used before file and generator.
+  std::optional<aggregate::Aggregate> monomers;
 };
 
 struct CollisionSpec {
@@ -40,5 +44,20 @@ struct CollisionSpec {
 
 /// Runs the collision and returns its record. Throws sand::Error on bad input.
 [[nodiscard]] nlohmann::json collide(const CollisionSpec& spec);
+
+/// Optional hooks for library callers (the Python package); the CLI and sweeps use none.
+struct CollideHooks {
+  /// Called after every settling check with the simulated time since the approach began and
+  /// the time limit [s]; returning false stops the run ("not settled: stopped by the caller").
+  std::function<bool(double t, double t_max)> progress;
+  /// Filled when set, projectile monomers first: the positions at the start of the approach
+  /// (after relaxation) [cm], the final positions [cm] and velocities [cm/s], and the fragment
+  /// of each monomer as an index into the record's "fragments" (0 = the largest).
+  std::vector<Vec3>* initial_positions = nullptr;
+  std::vector<Vec3>* final_positions = nullptr;
+  std::vector<Vec3>* final_velocities = nullptr;
+  std::vector<int>* fragment_of = nullptr;
+};
+[[nodiscard]] nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks);
 
 }  // namespace sand::collision

@@ -33,7 +33,14 @@ std::vector<Vec3> rotated_about_centre(std::span<const Vec3> x, const Quaternion
 aggregate::Aggregate load_source(const AggregateSource& source, const Material& material, std::uint64_t seed,
                                  std::uint64_t salt) {
   aggregate::Aggregate agg;
-  if (!source.file.empty()) {
+  if (source.monomers) {
+    agg = *source.monomers;
+    if (std::abs(agg.monomer_radius - material.radius) > 1e-6 * material.radius) {
+      throw Error("collide: monomer radius of an aggregate (" + std::to_string(agg.monomer_radius) +
+                  " cm) differs from the material's radius (" + std::to_string(material.radius) +
+                  " cm); use a material with that radius");
+    }
+  } else if (!source.file.empty()) {
     agg = aggregate::read_xyz(source.file);
     if (std::abs(agg.monomer_radius - material.radius) > 1e-6 * material.radius) {
       throw Error("collide: monomer radius in '" + source.file + "' (" + std::to_string(agg.monomer_radius) +
