@@ -18,6 +18,7 @@
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
 #include "sand/study/analysis.hpp"
+#include "sand/study/hdf5_out.hpp"
 #include "sand/study/results.hpp"
 
 namespace sand::cli {
@@ -35,6 +36,7 @@ struct AnalyseArgs {
   bool allow_mixed_versions = false;
   std::string slope_fit = "likelihood";
   double split = 0.25;
+  std::string hdf5;                // also write the analysis as HDF5 here
 };
 
 std::string fmt_num(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("nan"); }
@@ -150,6 +152,8 @@ void run(const AnalyseArgs& a) {
   j["per_b"] = nlohmann::json::array();
   for (const auto& p : an.per_b) j["per_b"].push_back(study::point_json(p));
 
+  if (!a.hdf5.empty()) study::write_analysis_hdf5(a.hdf5, j, an);
+
   std::string comparison;
   std::string ref = a.compare;
   if (!a.out_dir.empty()) {
@@ -198,6 +202,7 @@ void register_analyse(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print the analysis as JSON");
   cmd->add_flag("--csv", a->csv, "print one CSV row per point (b-averaged, then per b)");
   cmd->add_option("-o,--output", a->out_dir, "write analysis.json, points.csv and recipe tables (DIR/tables) here");
+  cmd->add_option("--hdf5", a->hdf5, "also write the points, per-b points, F(m) and recipe tables to this HDF5 file");
   cmd->add_option("--compare", a->compare, "compare the written tables cell by cell with the tables in this directory (e.g. data/recipe)");
   cmd->add_flag("--plots", a->plots, "make the plots (matplotlib, /usr/bin/python3 scripts/plot_study.py) in DIR/plots");
   cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->check(CLI::Range(1, 100));

@@ -7,6 +7,7 @@
 
 #include "sand/core/error.hpp"
 #include "sand/core/units.hpp"
+#include "sand/study/hdf5_out.hpp"
 
 namespace sand::cli {
 
@@ -18,6 +19,7 @@ void add_collide_options(CLI::App* cmd, CollideOptions& o, bool velocity_require
   cmd->add_flag("--json", o.json, "print the outcome record as JSON");
   cmd->add_option("-o,--out", o.out_dir, "write collision.json, pictures and frames into this folder");
   cmd->add_flag("--frames", o.frames, "with -o: write the trajectory DIR/frames.xyz (extended XYZ, OVITO)");
+  cmd->add_flag("--hdf5", o.hdf5, "with -o and --frames: also write the trajectory as DIR/frames.h5 (HDF5)");
   cmd->add_flag("!--no-pictures", o.pictures, "with -o: do not write the before/after pictures");
   cmd->add_option("--threads", o.threads, "OpenMP threads for the engine")->check(CLI::Range(1, 1024));
   cmd->add_option("--dt", o.dt, "time step (s, or with a unit); default: dt-fraction * t_c");
@@ -55,6 +57,10 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
 
 int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
   const nlohmann::json r = collision::collide(spec);
+  if (o.hdf5) {
+    if (spec.frames_file.empty()) throw Error("--hdf5 needs -o DIR and --frames");
+    study::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
+  }
   if (!o.out_dir.empty()) {
     const std::string path = o.out_dir + "/collision.json";
     std::ofstream f(path);

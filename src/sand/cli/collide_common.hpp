@@ -17,6 +17,7 @@ struct CollideOptions {
   bool json = false;
   std::string out_dir;
   bool frames = false;
+  bool hdf5 = false;        // with --frames: also DIR/frames.h5
   bool pictures = true;
   int threads = 1;
   std::string dt;          // "" = automatic
