@@ -1,7 +1,37 @@
-# The sand_recipe Python module (pybind11): the collision recipe on numpy arrays.
-# Built into ${CMAKE_BINARY_DIR}/python; use it with PYTHONPATH=<build>/python /usr/bin/python3.
-pybind11_add_module(sand_recipe_python MODULE sand_recipe.cpp)
+# The Python package `sand` (python/sand/*.py around the pybind11 module sand._sand) and the
+# compatibility module `sand_recipe` (the same recipe bindings as sand.recipe).
+# Built into ${CMAKE_BINARY_DIR}/python: use it with PYTHONPATH=<build>/python /usr/bin/python3,
+# or install it into an interpreter's site-packages (a venv, say) with
+#   cmake --install <build> --component python --prefix <venv>
+# (SAND_PYTHON_INSTALL_DIR, relative to the prefix, is where the package goes).
+set(SAND_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "site-packages folder, relative to CMAKE_INSTALL_PREFIX, for the Python package")
+
+pybind11_add_module(sand_recipe_python MODULE sand_recipe.cpp recipe_bindings.cpp)
 set_target_properties(sand_recipe_python PROPERTIES
   OUTPUT_NAME sand_recipe
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_include_directories(sand_recipe_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sand_recipe_python PRIVATE sand::recipe sand::core)
+
+pybind11_add_module(sand_python MODULE sand_module.cpp recipe_bindings.cpp)
+set_target_properties(sand_python PROPERTIES
+  OUTPUT_NAME _sand
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/sand)
+target_include_directories(sand_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sand_python PRIVATE sand::study sand::collision sand::aggregate sand::physics sand::recipe
+                                          sand::core)
+
+# The pure-Python part, copied next to the module (configure_file re-copies an edited file).
+file(GLOB _sand_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.py)
+foreach(f ${_sand_py})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/python/sand/${name} COPYONLY)
+endforeach()
+
+install(TARGETS sand_python LIBRARY DESTINATION ${SAND_PYTHON_INSTALL_DIR}/sand COMPONENT python)
+install(TARGETS sand_recipe_python LIBRARY DESTINATION ${SAND_PYTHON_INSTALL_DIR} COMPONENT python)
+install(FILES ${_sand_py} DESTINATION ${SAND_PYTHON_INSTALL_DIR}/sand COMPONENT python)
+# The shipped recipe tables, so that an installed package does not need the source tree.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/recipe/ DESTINATION ${SAND_PYTHON_INSTALL_DIR}/sand/data/recipe
+        COMPONENT python)

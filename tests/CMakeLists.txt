@@ -24,7 +24,7 @@ sand_add_stage_tests(cli sand::core)
 
 # Tests that are not GoogleTest programs (pytest, mpirun, shell scripts) live in
 # tests/<stage>/extra.cmake, owned by that stage.
-foreach(stage core physics aggregate render collision study recipe cli)
+foreach(stage core physics aggregate render collision study recipe cli python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/extra.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${stage}/extra.cmake)
   endif()

@@ -1,0 +1,20 @@
+# The `sand` Python package: pytest on the package built into <build>/python, the install into
+# a fresh venv (imported from outside the source tree), and the tutorial at small size.
+if(SAND_ENABLE_PYTHON AND TARGET sand_python)
+  set(_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SAND_BINARY=$<TARGET_FILE:sand>;SAND_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS "python" TIMEOUT 120 ENVIRONMENT "${_py_env}")
+
+  add_test(NAME python.venv_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/venv_install.sh ${Python3_EXECUTABLE} ${CMAKE_COMMAND}
+                   ${CMAKE_BINARY_DIR})
+  set_tests_properties(python.venv_install PROPERTIES LABELS "python" TIMEOUT 120)
+
+  if(EXISTS ${PROJECT_SOURCE_DIR}/examples/tutorial.py)
+    add_test(NAME python.tutorial
+             COMMAND bash -c "d=$(mktemp -d) && trap 'rm -rf \"$d\"' EXIT && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/tutorial.py --small \"$d\" && for f in aggregates.png collision.png fragments.png recipe.png; do test -s \"$d/$f\" || { echo \"missing $f\"; exit 1; }; done")
+    set_tests_properties(python.tutorial PROPERTIES LABELS "python" TIMEOUT 120
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+  endif()
+endif()

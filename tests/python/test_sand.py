@@ -1,0 +1,319 @@
+"""Tests of the `sand` Python package (ctest -L python, or:
+PYTHONPATH=build/python SAND_BINARY=build/sand /usr/bin/python3 -m pytest tests/python)."""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import sand
+
+SOURCE = os.environ.get("SAND_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SAND = os.environ.get("SAND_BINARY", "")
+
+
+def need_cli():
+    if not SAND or not os.path.exists(SAND):
+        pytest.skip("sand binary not given (SAND_BINARY)")
+
+
+def cli_json(*args):
+    out = subprocess.run([SAND, *args], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+# --- materials and contact models ------------------------------------------------------------
+
+def test_quartz_derived_constants_follow_their_formulas():
+    q = sand.Material.quartz()
+    r, rho, gamma, E, nu = q.radius, q.density, q.surface_energy, q.youngs_modulus, q.poisson_ratio
+    R = r / 2
+    assert q.m0 == pytest.approx(4 / 3 * math.pi * r**3 * rho, rel=1e-14)
+    assert q.F_c == pytest.approx(3 * math.pi * gamma * R, rel=1e-14)
+    assert q.E_roll == pytest.approx(6 * math.pi**2 * gamma * R * q.xi_crit, rel=1e-14)
+    e_star = E / (2 * (1 - nu**2))
+    a0 = (9 * math.pi * gamma * R**2 / e_star) ** (1 / 3)
+    assert q.a0 == pytest.approx(a0, rel=1e-12)
+    assert q.delta_c == pytest.approx(a0**2 / (2 * 6 ** (1 / 3) * R), rel=1e-12)
+    assert q.derived["F_c"] == q.F_c and q.derived["mass"] == q.m0
+    ice = sand.Material.ice()
+    assert ice.name == "ice" and ice.m0 != q.m0
+    assert sand.Material().name == "quartz"
+
+
+def test_material_from_toml_and_validation(tmp_path):
+    p = tmp_path / "m.toml"
+    p.write_text('name = "test"\nradius = "1um"\ndensity = 2.0\nsurface_energy = 20.0\nyoungs_modulus = 1e11\n'
+                 'poisson_ratio = 0.2\nxi_crit = "2nm"\n')
+    m = sand.Material.from_toml(str(p))
+    assert m.name == "test" and m.radius == pytest.approx(1e-4) and m.xi_crit == pytest.approx(2e-7)
+    assert m.m0 == pytest.approx(4 / 3 * math.pi * 1e-12 * 2.0, rel=1e-12)
+    assert m.to_dict()["name"] == "test"
+    m.radius = -1.0
+    with pytest.raises(ValueError, match="radius"):
+        m.validate()
+    with pytest.raises(ValueError, match="radius"):
+        m.F_c
+    with pytest.raises(ValueError, match="marble"):
+        sand.Material.by_name("marble")
+
+
+def test_contact_models():
+    models = sand.contact_models()
+    names = [m["name"] for m in models]
+    assert set(names) == {"jkr", "first-contact", "first-contact-every", "break-scaled"}
+    assert all(m["summary"] for m in models)
+    assert [m["name"] for m in models if m["default"]] == [sand.parse_contact_model("pd09")]
+    for n in names:
+        assert sand.parse_contact_model(n) == n
+    with pytest.raises(ValueError, match="model"):
+        sand.parse_contact_model("hertz")
+    q = sand.Material.quartz()
+    assert sand.model_energies("jkr")["first_contact"] == 0.0
+    fc = sand.model_energies("first-contact", q)
+    # E_fc = E_br - 0.9355 F_c delta_c (docs/contact-models.md), to the printed digits
+    assert fc["first_contact"] == pytest.approx(q.E_br - 0.9355 * q.F_c * q.delta_c, rel=1e-3)
+    assert sand.model_energies("first-contact-every")["every_contact"] is True
+
+
+# --- aggregates ------------------------------------------------------------------------------
+
+def pair_distances(x):
+    return np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+
+
+def test_generate_is_reproducible_and_measured_like_numpy():
+    a = sand.generate("tpca", 60, seed=3, df=1.8, kf=1.3)
+    b = sand.generate("tpca", 60, seed=3, df=1.8, kf=1.3)
+    c = sand.generate("tpca", 60, seed=4, df=1.8, kf=1.3)
+    assert a.positions.shape == (60, 3) and a.positions.dtype == np.float64
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert not np.array_equal(a.positions, c.positions)
+    m = sand.measure(a)
+    x, r = a.positions, a.radius
+    assert m["N"] == 60
+    rg = np.sqrt(((x - x.mean(axis=0)) ** 2).sum(axis=1).mean())
+    assert m["R_g"] == pytest.approx(rg, rel=1e-12)
+    # tpca holds N = kf (R_g / a)^df exactly (point-mass convention)
+    assert 60 == pytest.approx(1.3 * (rg / r) ** 1.8, rel=1e-6)
+    d = pair_distances(x)
+    touching = (d <= 2 * r * (1 + 1e-6)).sum() - 60
+    assert m["coordination"] == pytest.approx(touching / 60, rel=1e-12)
+    assert m["phi_sigma"] == pytest.approx(60 * (r / m["R_sigma"]) ** 3, rel=1e-12)
+    assert m["R_out"] >= np.max(np.linalg.norm(x - x.mean(axis=0), axis=1))
+    # a bare array with its radius gives the same; the seed turns the directions only
+    m2 = sand.measure(x, radius=r)
+    assert m2["phi_sigma"] == m["phi_sigma"]
+    assert "cm" in m["units"]
+    for method in ("pca", "bcca", "bam1"):
+        g = sand.generate(method, 16, seed=2)
+        assert len(g) == 16 and np.isfinite(g.positions).all()
+
+
+def test_xyz_roundtrip_and_errors(tmp_path):
+    a = sand.generate("pca", 30, seed=5)
+    p = tmp_path / "a.xyz"
+    sand.write_xyz(p, a)
+    b = sand.read_xyz(p)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert b.radius == a.radius
+    if SAND and os.path.exists(SAND):
+        j = cli_json("measure", str(p), "--json")
+        m = sand.measure(b)
+        assert j["n"] == m["N"] and j["phi_sigma"] == pytest.approx(m["phi_sigma"], rel=1e-12)
+        assert j["r_g"] == pytest.approx(m["R_g"], rel=1e-12)
+    bad = tmp_path / "bad.xyz"
+    bad.write_text(p.read_text().replace("Si", "Si nan", 1))
+    with pytest.raises(ValueError, match="bad.xyz"):
+        sand.read_xyz(bad)
+
+
+@pytest.mark.parametrize("x,kw,word", [
+    (np.zeros((4, 2)), {"radius": 1e-4}, "shape"),
+    (np.zeros((0, 3)), {"radius": 1e-4}, "no monomers"),
+    (np.array([[0, 0, 0], [np.nan, 0, 0]]), {"radius": 1e-4}, "not finite"),
+    (np.zeros((2, 3)) + [[0, 0, 0], [2e-4, 0, 0]], {"radius": -1e-4}, "radius"),
+    (np.zeros((1, 3)), {}, "radius"),
+])
+def test_measure_bad_input_names_the_argument(x, kw, word):
+    with pytest.raises(ValueError, match=word):
+        sand.measure(x, **kw)
+
+
+def test_ase_roundtrip():
+    ase = pytest.importorskip("ase")
+    a = sand.generate("pca", 12, seed=1)
+    atoms = sand.to_ase(a)
+    assert isinstance(atoms, ase.Atoms) and len(atoms) == 12
+    np.testing.assert_allclose(atoms.get_positions(), a.positions * 1e8, rtol=1e-15)
+    b = sand.from_ase(atoms)
+    np.testing.assert_allclose(b.positions, a.positions, rtol=1e-14)
+    assert b.radius == a.radius
+    assert sand.measure(atoms)["N"] == 12  # ase.Atoms accepted directly
+
+
+# --- collisions ------------------------------------------------------------------------------
+
+def test_collide_matches_the_cli_and_returns_consistent_arrays():
+    need_cli()
+    A, B = "pca:n=15,seed=3", "pca:n=15,seed=4"
+    r = sand.collide(A, B, v="0.2m/s", b_frac=0.3, seed=2, model="jkr")
+    j = cli_json("collide", A, B, "--v", "0.2m/s", "--b-frac", "0.3", "--seed", "2", "--model", "jkr", "--json")
+    for key in ("N1", "N2", "E", "E_over_N_Ebr", "b", "classification", "n_fragments", "steps", "settle_reason",
+                "contacts_made"):
+        assert r[key] == j[key], key
+    assert [f["n"] for f in r["fragments"]] == [f["n"] for f in j["fragments"]]
+    assert r["energy"]["final"]["total"] == pytest.approx(j["energy"]["final"]["total"], rel=1e-12)
+    assert r["model"]["name"] == "jkr" and r["inputs"]["engine"]["model"] == "jkr"
+    n = r["N1"] + r["N2"]
+    assert r["positions"].shape == (n, 3) and r["velocities"].shape == (n, 3)
+    assert r["initial_positions"].shape == (n, 3)
+    # the labels count the record's fragments, largest first
+    counts = np.bincount(r["fragment"], minlength=r["n_fragments"])
+    assert list(counts) == [f["n"] for f in r["fragments"]]
+    assert (r["origin"][: r["N1"]] == 0).all() and (r["origin"][r["N1"]:] == 1).all()
+    for k, f in enumerate(r["fragments"]):
+        v = r["velocities"][r["fragment"] == k].mean(axis=0)
+        np.testing.assert_allclose(v, f["velocity"], rtol=1e-9, atol=1e-9 * np.abs(v).max())
+
+
+def test_collide_arrays_in_equal_files_in(tmp_path):
+    a = sand.generate("pca", 12, seed=7)
+    b = sand.generate("pca", 14, seed=8)
+    pa, pb = tmp_path / "a.xyz", tmp_path / "b.xyz"
+    sand.write_xyz(pa, a)
+    sand.write_xyz(pb, b)
+    from_arrays = sand.collide(a.positions, b, v=10.0, seed=5, arrays=False)
+    from_files = sand.collide(pa, str(pb), v="0.1m/s", seed=5, arrays=False)
+    assert "positions" not in from_arrays
+    assert from_arrays["inputs"]["projectile"]["in_memory"] is True
+    for key in ("N1", "N2", "E", "steps", "classification", "n_fragments", "contacts_made"):
+        assert from_arrays[key] == from_files[key], key
+    # a slow head-on pair of small aggregates sticks: one fragment holding every monomer
+    assert from_arrays["n_fragments"] == 1 and from_arrays["fragments"][0]["n"] == 26
+
+
+def test_progress_callback_can_stop_the_run():
+    calls = []
+
+    def stop_early(t, t_max):
+        calls.append((t, t_max))
+        return len(calls) < 3
+
+    r = sand.collide("pca:n=10,seed=1", "pca:n=10,seed=2", v=20.0, progress=stop_early)
+    assert len(calls) == 3 and r["settle_reason"] == "not settled: stopped by the caller"
+    assert r["settled"] is False
+    assert all(0 < t <= tm for t, tm in calls) and calls[0][0] < calls[2][0]
+
+
+def test_the_engine_runs_without_the_gil():
+    box = {}
+
+    def run():
+        box["r"] = sand.collide("pca:n=40,seed=1", "pca:n=40,seed=2", v="0.5m/s", arrays=False)
+
+    t = threading.Thread(target=run)
+    ticks = 0
+    start = time.perf_counter()
+    t.start()
+    while t.is_alive():
+        time.sleep(0.002)
+        ticks += 1
+    wall = time.perf_counter() - start
+    assert "r" in box
+    # The main thread kept running while the collision did. With the GIL held it would get no
+    # tick in until the engine returned (the progress hook runs no Python code without a
+    # callback); a loaded machine stretches the 2 ms sleeps, hence the loose bound.
+    assert wall > 0.2, wall
+    assert ticks >= 10, (ticks, wall)
+
+
+@pytest.mark.parametrize("kw,word", [
+    ({"v": -1.0}, "v: must be positive"),
+    ({"v": float("nan")}, "v: must be finite"),
+    ({"v": "3 parsecs"}, "v"),
+    ({"b_frac": 1.0}, "b_frac"),
+    ({"model": "hertz"}, "model"),
+    ({"seed": -1}, "seed"),
+    ({"threads": 0}, "threads"),
+    ({"material": "marble"}, "material"),
+    ({"dt": 0.0}, "dt"),
+    ({"progress": 3}, "progress"),
+])
+def test_collide_bad_input_names_the_argument(kw, word):
+    with pytest.raises(ValueError, match=word):
+        sand.collide("pca:n=4,seed=1", "pca:n=4,seed=2", **kw)
+
+
+def test_collide_bad_arrays():
+    good = sand.generate("pca", 5, seed=1).positions
+    with pytest.raises(ValueError, match="a: positions must be an \\(N, 3\\)"):
+        sand.collide(np.zeros((3, 2)), good)
+    bad = good.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match="b: position \\[2, 1\\] is not finite"):
+        sand.collide(good, bad)
+    with pytest.raises(ValueError, match="overlap|duplicate"):
+        sand.collide(good, np.zeros((2, 3)))
+    m = sand.Material.quartz()
+    m.density = -1.0
+    with pytest.raises(ValueError, match="density"):
+        sand.collide(good, good, material=m)
+    with pytest.raises(ValueError, match="radius"):
+        sand.collide(sand.Aggregate(good * 2, radius=1.2e-4), good)
+    with pytest.raises(ValueError, match="nope.xyz"):
+        sand.collide("nope.xyz", good)
+
+
+# --- studies ---------------------------------------------------------------------------------
+
+def test_fake_sweep_and_analyse_match_the_cli(tmp_path):
+    study = os.path.join(SOURCE, "data", "studies", "tiny.toml")
+    out = tmp_path / "t.jsonl"
+    s = sand.sweep(study, out, jobs=2, fake=0.0)
+    assert s["total"] == 4 and s["done"] == 4 and s["failed"] == 0
+    again = sand.sweep(study, out, jobs=1, fake=0.0)
+    assert again["skipped"] == 4 and again["done"] == 0
+    a = sand.analyse(out)
+    assert a["collisions"] == 4 and len(a["points"]) == 2 and len(a["per_b"]) == 4
+    t = a["table"]
+    assert t["velocity"].dtype == np.float64 and sorted(t["velocity"]) == pytest.approx([10.0, 500.0])
+    assert np.isnan(t["b_frac"]).all() and sorted(a["table_per_b"]["b_frac"]) == [0.0, 0.0, 0.5, 0.5]
+    for p in a["points"]:
+        assert isinstance(p["F"], np.ndarray) and p["F"].shape == p["F_m_over_m0"].shape
+    if SAND and os.path.exists(SAND):
+        j = cli_json("analyse", str(out), "--json")
+        assert len(j["points"]) == len(a["points"])
+        for pj, pp in zip(j["points"], a["points"]):
+            for key in ("velocity", "q", "M_r", "largest_fraction", "collisions"):
+                assert pj[key] == pp[key], key
+            np.testing.assert_array_equal(np.asarray(pj["F"]), pp["F"])
+    with pytest.raises(ValueError, match="slope_fit"):
+        sand.analyse(out, slope_fit="eyeball")
+    with pytest.raises(ValueError, match="model"):
+        sand.analyse(out, model="hertz")
+    with pytest.raises(ValueError, match="jobs"):
+        sand.sweep(study, out, jobs=0)
+
+
+def test_recipe_is_folded_in():
+    r = sand.recipe.Recipe()
+    assert r.m0 == pytest.approx(sand.Material.quartz().m0, rel=1e-14)
+    out = r.evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)
+    assert sand.recipe.BRANCHES[int(out["branch"])] == "global"
+    with pytest.raises(ValueError, match="m1"):
+        r.evaluate(-1.0, 1e-9, 0.1, 0.1, 100.0)
+    import sand_recipe
+    assert sand_recipe.Recipe().m0 == r.m0
+
+
+def test_help_reads_like_the_cli():
+    doc = sand.collide.__doc__
+    for word in ("b_frac", "[0, 1)", "cm/s", "pd09", "seed", "GIL"):
+        assert word in doc
+    assert "[cm]" in sand.measure.__doc__ and "erg" in sand.model_energies.__doc__
