@@ -211,6 +211,16 @@ def test_progress_callback_can_stop_the_run():
     assert all(0 < t <= tm for t, tm in calls) and calls[0][0] < calls[2][0]
 
 
+def test_progress_callback_errors_reach_the_caller():
+    def boom(t, t_max):
+        raise RuntimeError("boom from the callback")
+
+    with pytest.raises(RuntimeError, match="boom from the callback"):
+        sand.collide("pca:n=6,seed=1", "pca:n=6,seed=2", v=20.0, progress=boom)
+    # the module is still usable afterwards
+    assert sand.collide("pca:n=3,seed=1", "pca:n=3,seed=2", v=20.0, arrays=False)["N1"] == 3
+
+
 def test_the_engine_runs_without_the_gil():
     box = {}
 
