@@ -46,6 +46,7 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
   spec.engine.viscoelastic_tvis = o.tvis;
   spec.max_sim_time = o.max_time.empty() ? 0.0 : units::parse(o.max_time, units::Dimension::time, "--max-time");
   spec.max_wall_seconds = o.max_wall;
+  if (o.hdf5 && (o.out_dir.empty() || !o.frames)) throw Error("--hdf5 needs -o DIR and --frames");
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
@@ -57,10 +58,7 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
 
 int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
   const nlohmann::json r = collision::collide(spec);
-  if (o.hdf5) {
-    if (spec.frames_file.empty()) throw Error("--hdf5 needs -o DIR and --frames");
-    study::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
-  }
+  if (o.hdf5) study::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
   if (!o.out_dir.empty()) {
     const std::string path = o.out_dir + "/collision.json";
     std::ofstream f(path);
