@@ -52,12 +52,12 @@ py::object to_py(const json& j) {
     case json::value_t::array: {
       py::list l;
       for (const auto& e : j) l.append(to_py(e));
-      return std::move(l);
+      return py::object(std::move(l));
     }
     case json::value_t::object: {
       py::dict d;
       for (const auto& [k, v] : j.items()) d[py::str(k)] = to_py(v);
-      return std::move(d);
+      return py::object(std::move(d));
     }
     default: return py::none();
   }
