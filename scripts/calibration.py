@@ -2,6 +2,7 @@
 """The contact-model calibration table: sand's collisions beside the seed's numbers.
 
     /usr/bin/python3 scripts/calibration.py RESULTS.jsonl [--sand build/sand] [--out docs/calibration-table.md]
+                                            [--plot docs/calibration-largest.png]
 
 For every contact model in the results, runs `sand analyse --model M --json` and prints one
 Markdown table per class: per velocity and impact parameter the largest fragment, M_r, M_G and
@@ -39,6 +40,36 @@ def lookup(table, e, col):
     if abs(math.log(best[0] / e)) > 0.05 or abs(best[1] - col) > 1e-6:
         return None
     return table[best]
+
+
+def plot(per, path):
+    """Largest fragment against E/(N E_br), per model, head-on and at b = 0.5, both classes."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    styles = {"jkr": "k:", "first-contact": "b--", "first-contact-every": "r-", "break-scaled": "g-."}
+    for ax, cls in zip(axes, ["tpca-df2", "pca"]):
+        for m, d in per.items():
+            for b, marker in ((0.0, "o"), (0.5, "s")):
+                pts = sorted((pt["E_over_N_Ebr"], pt["largest_fraction"]) for pt in d["per_b"]
+                             if pt["class"] == cls and pt["b_frac"] == b)
+                if not pts:
+                    continue
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], styles.get(m, "-"), marker=marker,
+                        label=f"{m}, b={b:g}", alpha=1.0 if b == 0 else 0.5)
+        if cls == "pca":
+            ax.plot([3.66], [0.15], "k*", markersize=14, label="seed: head-on, ~15%")
+        ax.axvline(0.1, color="grey", lw=0.5)
+        ax.axvline(1.0, color="grey", lw=0.5)
+        ax.set_xscale("log")
+        ax.set_xlabel("E / (N E_br)")
+        ax.set_title(f"{cls}, N = 2 x 1000")
+    axes[0].set_ylabel("largest fragment / total mass")
+    axes[1].legend(fontsize=6, loc="lower left")
+    fig.suptitle("contact-model presets at N = 1000 (grey: the seed's erosion onset and fragmentation)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
 
 
 def main(argv):
@@ -128,6 +159,8 @@ def main(argv):
         qs = " / ".join(f"{pt['q']:.2f}" if pt else "-" for pt in (head_on("pca", 100), head_on("pca", 200)))
         onset = " / ".join(f"{pt['largest_fraction']:.2f}" if pt else "-" for pt in (head_on("tpca-df2", 75), head_on("pca", 75)))
         p(f"| {m} | {rms(dr):.2f} | {rms(dg):.3f} | {rms(dp):.3f} | {hs} | {qs} | {onset} |")
+    if "--plot" in argv:
+        plot(per, argv[argv.index("--plot") + 1])
     s = "\n".join(text) + "\n"
     if out:
         open(out, "w").write(s)
