@@ -29,6 +29,10 @@ for f in 0.1 0.05 0.02; do
 done
 echo "--- every contact-model preset: sticking velocity and separation energy"
 "$sand" validate models || status=1
+echo "--- every check with every preset"
+for m in jkr first-contact first-contact-every break-scaled; do
+  if "$sand" validate all --model "$m" > /dev/null; then echo "validate all --model $m: PASS"; else echo "validate all --model $m: FAIL"; status=1; fi
+done
 echo "--- ice (Wada et al. material)"
 "$sand" validate jkr sticking rolling breaking --material ice || status=1
 rm -f "$out"
