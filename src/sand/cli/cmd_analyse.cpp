@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
@@ -200,9 +201,9 @@ void register_analyse(CLI::App& app) {
   cmd->add_option("-o,--output", a->out_dir, "write analysis.json, points.csv and recipe tables (DIR/tables) here");
   cmd->add_option("--compare", a->compare, "compare the written tables cell by cell with the tables in this directory (e.g. data/recipe)");
   cmd->add_flag("--plots", a->plots, "make the plots (matplotlib, /usr/bin/python3 scripts/plot_study.py) in DIR/plots");
-  cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->check(CLI::Range(1, 100));
-  cmd->add_option("--min-bins", a->min_bins, "occupied small-fragment bins needed to fit q (else q = 0)")->check(CLI::Range(2, 1000));
-  cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->transform(integer_in(1, 100));
+  cmd->add_option("--min-bins", a->min_bins, "occupied small-fragment bins needed to fit q (else q = 0)")->transform(integer_in(2, 1000));
+  cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(real_in(0.0, 1.0));
   cmd->add_option("--b-weights", a->b_scheme, "impact-parameter weights: midpoint (rings between samples) or trapezoid");
   cmd->add_option("--model", a->model, "analyse only the records of this contact model (needed when the results hold several)");
   cmd->add_flag("--allow-mixed-versions", a->allow_mixed_versions,

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "sand/cli/collide_common.hpp"
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 
 namespace sand::cli {
@@ -19,8 +20,8 @@ void register_demo(CLI::App& app) {
   st->o.out_dir = "demo";
   auto* cmd = app.add_subcommand(
       "demo", "run the demo collision: two tunable-PCA aggregates (D_f = 2, k_f = 1.6) head-on, pictures in demo/");
-  cmd->add_option("-n", st->n, "monomers per aggregate")->check(CLI::Range(1, 100000));
-  cmd->add_option("--df", st->df, "fractal dimension of both aggregates");
+  cmd->add_option("-n", st->n, "monomers per aggregate")->transform(integer_in(1, 100000));
+  cmd->add_option("--df", st->df, "fractal dimension of both aggregates")->check(real_in(1.0, 3.0));
   add_collide_options(cmd, st->o, false);
   cmd->callback([st] {
     collision::CollisionSpec spec;

@@ -9,6 +9,7 @@
 
 #include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/structure.hpp"
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/material.hpp"
@@ -27,13 +28,18 @@ void register_measure(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("measure", "Structure measures of an aggregate: phi_sigma, R_sigma, R_out, R_g, coordination");
   cmd->add_option("file", o->file, "Aggregate file (extended XYZ)")->required();
-  cmd->add_option("--orientations", o->mo.orientations, "Directions of the orientation average of sigma")->capture_default_str();
+  cmd->add_option("--orientations", o->mo.orientations, "Directions of the orientation average of sigma")
+      ->capture_default_str()
+      ->transform(integer_in(1, 100000));
   cmd->add_option("--area", o->mo.area_method, "Projected-area method: exact (union of discs) | pixel (seed-like)")
       ->capture_default_str();
   cmd->add_option("--pixel-size", o->mo.pixel_size, "Pixel side in monomer radii (pixel method; 0 = default 0.5, the seed-like resolution)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(real_in(0.0, 100.0));
   cmd->add_option("--density", o->density, "Monomer material density for the mass (default: quartz, 2.65 g/cm^3)");
-  cmd->add_option("--seed", o->mo.seed, "Seed of the random turn of the direction lattice")->capture_default_str();
+  cmd->add_option("--seed", o->mo.seed, "Seed of the random turn of the direction lattice")
+      ->capture_default_str()
+      ->transform(seed_value());
   cmd->add_flag("--json", o->json, "Print JSON (lengths in cm, mass in g)");
   cmd->callback([o] {
     const double rho = o->density.empty() ? Material::quartz().density

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/material.hpp"
@@ -102,6 +103,9 @@ void print_text(const sr::Outcome& o) {
   std::printf("ejected_mass      %.6g g\n", o.ejected_mass);
 }
 
+// The kernel holds N^3 doubles: N = 256 is 128 MiB (N = 2000 would be 64 GB).
+constexpr long kMaxGrid = 256;
+
 std::vector<double> parse_grid(const std::string& spec) {
   const auto a = spec.find(':'), b = spec.rfind(':');
   if (a == std::string::npos || a == b)
@@ -111,9 +115,9 @@ std::vector<double> parse_grid(const std::string& spec) {
   const std::string ns = spec.substr(b + 1);
   char* end = nullptr;
   const long n = std::strtol(ns.c_str(), &end, 10);
-  if (end == ns.c_str() || *end != '\0' || n < 2 || n > 2000)
-    throw Error(fmt::format("--grid N must be an integer in [2, 2000], got '{}'", ns));
-  if (!(lo > 0) || !(hi > lo)) throw Error(fmt::format("--grid needs 0 < MIN < MAX, got {} and {}", lo, hi));
+  if (end == ns.c_str() || *end != '\0' || n < 2 || n > kMaxGrid)
+    throw Error(fmt::format("--grid N must be an integer in [2, {}], got '{}'", kMaxGrid, ns));
+  if (!(lo > 0) || !(hi > lo) || !std::isfinite(hi)) throw Error(fmt::format("--grid needs 0 < MIN < MAX, got {} and {}", lo, hi));
   std::vector<double> c(static_cast<std::size_t>(n));
   for (long k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = lo * std::pow(hi / lo, static_cast<double>(k) / (n - 1));
   return c;
@@ -226,13 +230,14 @@ void register_recipe(CLI::App& app) {
                                  "fragments (--sample) or a Smoluchowski kernel (--kernel)");
   cmd->add_option("--m1", args->m1, "mass of aggregate 1 [g, or with a unit: 1e-9g, 2mg]");
   cmd->add_option("--m2", args->m2, "mass of aggregate 2 [g]");
-  cmd->add_option("--phi1", args->phi1, "filling factor of aggregate 1, (0, 1] (--kernel: phi of every bin)");
-  cmd->add_option("--phi2", args->phi2, "filling factor of aggregate 2, (0, 1]");
+  cmd->add_option("--phi1", args->phi1, "filling factor of aggregate 1, (0, 1] (--kernel: phi of every bin)")
+      ->check(real_in(0.0, 1.0, true));
+  cmd->add_option("--phi2", args->phi2, "filling factor of aggregate 2, (0, 1]")->check(real_in(0.0, 1.0, true));
   cmd->add_option("--v", args->v, "relative velocity [cm/s, or with a unit: 1m/s]");
   cmd->add_option("--material", args->material, "quartz (default), ice, or a material TOML file");
   cmd->add_option("--tables", args->tables, "directory with the seven recipe tables (default data/recipe)");
   cmd->add_flag("--sample", args->sample, "draw discrete fragments (integer monomer counts, total conserved)");
-  cmd->add_option("--seed", args->seed, "seed of --sample (default 1)");
+  cmd->add_option("--seed", args->seed, "seed of --sample (default 1)")->transform(seed_value());
   cmd->add_option("--kernel", args->kernel_out, "write the kernel K[i,j,k] to this .npy file");
   cmd->add_option("--grid", args->grid, "kernel mass grid MIN:MAX:N, log-spaced bin centres [g]");
   cmd->add_flag("--json", args->json, "print JSON");

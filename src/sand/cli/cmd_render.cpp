@@ -12,6 +12,7 @@
 
 #include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/structure.hpp"
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
@@ -160,8 +161,10 @@ void register_render(CLI::App& app) {
   cmd->add_option("FILE", args->inputs, "aggregate file(s), extended XYZ")->required();
   cmd->add_option("-o,--output", args->output, "PNG to write")->required();
   cmd->add_option("--size", args->size, "picture (panel) width in px; also the height unless --height")
-      ->capture_default_str();
-  cmd->add_option("--height", args->height, "picture (panel) height in px (default: --size)");
+      ->capture_default_str()
+      ->transform(integer_in(16, 16384));
+  cmd->add_option("--height", args->height, "picture (panel) height in px (default: --size)")
+      ->transform(integer_in(0, 16384));
   cmd->add_option("--view", args->views,
                   "direction the viewer looks along, x,y,z (default 0,0,-1); repeat for one per file")
       ->expected(1)
@@ -177,13 +180,18 @@ void register_render(CLI::App& app) {
   cmd->add_option("--colour-by,--color-by", args->colour_by, "none | components (touching fragments)")
       ->capture_default_str();
   cmd->add_flag("--no-scale-bar", args->no_scale_bar, "omit the scale bar");
-  cmd->add_option("--scale-bar-um", args->scale_bar_um, "scale bar length in um (default: automatic)");
+  cmd->add_option("--scale-bar-um", args->scale_bar_um, "scale bar length in um (default: automatic)")
+      ->check(real_in(0.0, 1e9));
   cmd->add_flag("--transparent", args->transparent, "transparent background");
-  cmd->add_option("--columns", args->columns, "panels per row (default: all in one row)");
+  cmd->add_option("--columns", args->columns, "panels per row (default: all in one row)")->transform(integer_in(0, 1000));
   cmd->add_flag("--common-scale", args->common_scale, "draw all panels at the same scale");
-  cmd->add_option("--orientations", args->orientations, "directions for R_sigma (sand measure)")->capture_default_str();
+  cmd->add_option("--orientations", args->orientations, "directions for R_sigma (sand measure)")
+      ->capture_default_str()
+      ->transform(integer_in(1, 100000));
   cmd->add_option("--area-method", args->area_method, "exact | pixel (sand measure)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of the orientation set for R_sigma")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the orientation set for R_sigma")
+      ->capture_default_str()
+      ->transform(seed_value());
   cmd->add_flag("--json", args->json, "print what was drawn (and the measures) as JSON");
   cmd->callback([args] { run_render(*args); });
 }

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/collision/collision.hpp"
 #include "sand/core/error.hpp"
@@ -255,15 +256,15 @@ void register_sweep(CLI::App& app) {
                                  "job-array share; results are appended to a JSON-lines file and a rerun resumes");
   cmd->add_option("study", a->positional, "STUDY.toml (with --reduce: OUT IN1 IN2 ...)")->required();
   cmd->add_option("-o,--output", a->output, "results file (JSON lines; default STUDY.jsonl, or STUDY.share-I-of-K.jsonl)");
-  cmd->add_option("-j,--jobs", a->jobs, "collisions in parallel on this machine (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_option("--task-index", a->task_index, "job array: run share I (0-based; default SLURM_ARRAY_TASK_ID)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--task-count", a->task_count, "job array: number of shares K (default SLURM_ARRAY_TASK_COUNT)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", a->jobs, "collisions in parallel on this machine (default: all cores)")->transform(integer_in(1, 4096));
+  cmd->add_option("--task-index", a->task_index, "job array: run share I (0-based; default SLURM_ARRAY_TASK_ID)")->transform(integer_in(0, 1000000000));
+  cmd->add_option("--task-count", a->task_count, "job array: number of shares K (default SLURM_ARRAY_TASK_COUNT)")->transform(integer_in(1, 1000000000));
   cmd->add_flag("--reduce", a->reduce, "merge result files: sand sweep --reduce OUT IN1 IN2 ... (no duplicates)");
   cmd->add_flag("--list", a->list, "print the tasks (JSON lines with ids, seeds and specs) and exit");
   cmd->add_flag("--no-mpi", a->mpi_off, "do not use MPI even under mpirun");
-  cmd->add_option("--progress-interval", a->progress_interval, "seconds between progress lines when not on a terminal")->check(CLI::PositiveNumber);
+  cmd->add_option("--progress-interval", a->progress_interval, "seconds between progress lines when not on a terminal")->check(real_in(0.0, 1e9, true));
   cmd->add_option("--fake", a->fake, "testing: replace each collision by a toy record after SECONDS x (0.5..1.5) of sleep")
-      ->check(CLI::NonNegativeNumber);
+      ->check(real_in(0.0, 3600.0));
   cmd->callback([a] { run(*a); });
 }
 

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
@@ -90,10 +91,13 @@ void register_validate(CLI::App& app) {
                                               " (default pd09; `models` checks every preset)");
   cmd->add_option("--material", args->material, "Preset material: quartz (default) or ice");
   cmd->add_option("--material-file", args->material_file, "Material TOML file");
-  cmd->add_option("--dt-fraction", args->dt_fraction, "Time step as a fraction of t_c (default 0.1)");
-  cmd->add_option("--threads", args->threads, "threads: thread count compared with 1 (default 2)");
-  cmd->add_option("--seed", args->seed, "Seed of the test clusters (default 1)");
-  cmd->add_option("--energy-steps", args->energy_steps, "energy: steps of the drift run (default 100000)");
+  cmd->add_option("--dt-fraction", args->dt_fraction, "Time step as a fraction of t_c (default 0.1)")
+      ->check(real_in(0.0, 1.0, true));
+  cmd->add_option("--threads", args->threads, "threads: thread count compared with 1 (default 2)")
+      ->transform(integer_in(1, 1024));
+  cmd->add_option("--seed", args->seed, "Seed of the test clusters (default 1)")->transform(seed_value());
+  cmd->add_option("--energy-steps", args->energy_steps, "energy: steps of the drift run (default 100000)")
+      ->transform(integer_in(1, 100000000));
   cmd->callback([args] { run(*args); });
 }
 

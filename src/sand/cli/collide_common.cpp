@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "sand/cli/checks.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/units.hpp"
 
@@ -13,23 +14,25 @@ namespace sand::cli {
 void add_collide_options(CLI::App* cmd, CollideOptions& o, bool velocity_required) {
   auto* v = cmd->add_option("--v,--velocity", o.velocity, "relative velocity (cgs cm/s, or with a unit: 1m/s)");
   if (velocity_required) v->required();
-  cmd->add_option("--b-frac", o.b_frac, "impact parameter b / (R_out,1 + R_out,2), in [0, 1)");
-  cmd->add_option("--seed", o.seed, "seed for orientations (and generated aggregates)");
+  cmd->add_option("--b-frac", o.b_frac, "impact parameter b / (R_out,1 + R_out,2), in [0, 1)")
+      ->check(real_in(0.0, 1.0, false, true));
+  cmd->add_option("--seed", o.seed, "seed for orientations (and generated aggregates)")->transform(seed_value());
   cmd->add_flag("--json", o.json, "print the outcome record as JSON");
   cmd->add_option("-o,--out", o.out_dir, "write collision.json, pictures and frames into this folder");
   cmd->add_flag("--frames", o.frames, "with -o: write the trajectory DIR/frames.xyz (extended XYZ, OVITO)");
   cmd->add_flag("!--no-pictures", o.pictures, "with -o: do not write the before/after pictures");
-  cmd->add_option("--threads", o.threads, "OpenMP threads for the engine")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", o.threads, "OpenMP threads for the engine")->transform(integer_in(1, 1024));
   cmd->add_option("--dt", o.dt, "time step (s, or with a unit); default: dt-fraction * t_c");
   cmd->add_option("--dt-fraction", o.dt_fraction, "automatic time step as a fraction of t_c")
-      ->check(CLI::Range(1e-6, 1.0));
+      ->check(real_in(1e-6, 1.0));
   cmd->add_option("--model", o.model, "contact-model preset: " + physics::contact_model_names() +
                                          " (default: the material file's `model`, else pd09; docs/contact-models.md)");
-  cmd->add_option("--tvis", o.tvis, "viscoelastic normal damping time [s] (default 0: off)");
+  cmd->add_option("--tvis", o.tvis, "viscoelastic normal damping time [s] (default 0: off)")
+      ->check(real_in(0.0, 1e6));
   auto* name = cmd->add_option("--material", o.material, "material preset: quartz | ice");
   cmd->add_option("--material-file", o.material_file, "material from a TOML file")->excludes(name);
   cmd->add_option("--max-time", o.max_time, "simulated-time limit (s or with a unit); default automatic");
-  cmd->add_option("--max-wall", o.max_wall, "wall-clock limit [s]; 0 = none");
+  cmd->add_option("--max-wall", o.max_wall, "wall-clock limit [s]; 0 = none")->check(real_in(0.0, 1e9));
 }
 
 void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& spec) {
@@ -39,10 +42,12 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
   spec.material = o.material_file.empty() ? Material::by_name(o.material) : Material::from_toml_file(o.material_file);
   spec.engine.threads = o.threads;
   spec.engine.dt = o.dt.empty() ? 0.0 : units::parse(o.dt, units::Dimension::time, "--dt");
+  if (!o.dt.empty()) require_positive(spec.engine.dt, "--dt", o.dt);
   spec.engine.dt_fraction = o.dt_fraction;
   spec.engine.model = physics::resolve_contact_model(o.model, spec.material, "--model");
   spec.engine.viscoelastic_tvis = o.tvis;
   spec.max_sim_time = o.max_time.empty() ? 0.0 : units::parse(o.max_time, units::Dimension::time, "--max-time");
+  if (!o.max_time.empty()) require_positive(spec.max_sim_time, "--max-time", o.max_time);
   spec.max_wall_seconds = o.max_wall;
   if (!o.out_dir.empty()) {
     std::error_code ec;

@@ -9,6 +9,17 @@
 #include "sand/core/error.hpp"
 #include "sand/core/version.hpp"
 
+namespace {
+
+/// The rule of ARCHITECTURE.md: an error is one line, even when it quotes a user's text.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r' || c == '\0') c = ' ';
+  return s;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"sand: grain-by-grain simulations of dust-aggregate collisions and the collision recipe\n"
                "(Paszun & Dominik 2009). Units are cgs; a value may carry a unit, e.g. 1m/s or 0.6um."};
@@ -25,15 +36,26 @@ int main(int argc, char** argv) {
   sand::cli::register_sweep(app);
   sand::cli::register_analyse(app);
   sand::cli::register_recipe(app);
+  if (argc > 1 && argv[1][0] != '-') {  // CLI11 would only say "A subcommand is required"
+    bool known = false;
+    const CLI::App& all = app;
+    for (const CLI::App* sub : all.get_subcommands([](const CLI::App*) { return true; }))
+      known = known || sub->check_name(argv[1]);
+    if (!known) {
+      std::fprintf(stderr, "sand: error: unknown command '%s' (see sand --help)\n", one_line(argv[1]).c_str());
+      return 1;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const sand::Error& e) {
-    std::fprintf(stderr, "sand: error: %s\n", e.what());
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // CLI11's own errors (unknown option, missing value, failed check) follow the project's
+    // rule too: one line on stderr, exit 1.
+    std::fprintf(stderr, "sand: error: %s (see sand --help)\n", one_line(e.what()).c_str());
     return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sand: error: %s\n", e.what());
+  } catch (const std::exception& e) {  // sand::Error and anything else
+    std::fprintf(stderr, "sand: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -37,14 +37,18 @@ AggregateSource parse_source(const std::string& text) {
     const std::string what = "aggregate '" + text + "' key " + key;
     const double x = units::parse(value, units::Dimension::dimensionless, what);
     if (key == "n") {
-      if (x < 1 || x != std::floor(x)) throw Error(what + ": must be a positive integer, got " + value);
+      // The limit of the generators (generate.cpp); it also keeps the cast below defined.
+      if (x < 1 || x > 1e7 || x != std::floor(x))
+        throw Error(what + ": must be an integer in [1, 1e7], got " + value);
       s.generator.n = static_cast<std::size_t>(x);
     } else if (key == "df") {
       s.generator.df = x;
     } else if (key == "kf") {
       s.generator.kf = x;
     } else if (key == "seed") {
-      if (x < 0 || x != std::floor(x)) throw Error(what + ": must be a non-negative integer, got " + value);
+      // Read as a double: whole numbers up to 2^53 are exact.
+      if (x < 0 || x > 9007199254740992.0 || x != std::floor(x))
+        throw Error(what + ": must be an integer in [0, 2^53], got " + value);
       s.generator.seed = static_cast<std::uint64_t>(x);
     } else {
       throw Error("aggregate '" + text + "': unknown key '" + key + "' (known: n, df, kf, seed)");
