@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "sand/aggregate/aggregate.hpp"
+#include "sand/aggregate/contacts.hpp"
 #include "sand/aggregate/generate.hpp"
 #include "sand/collision/fragments.hpp"
 #include "sand/core/error.hpp"
@@ -40,6 +44,21 @@ aggregate::Aggregate load_source(const AggregateSource& source, const Material& 
                   " cm) differs from the material's radius (" + std::to_string(material.radius) +
                   " cm); use a material with that radius");
     }
+    // One connected piece (docs/file-format.md): near-contacts of files written with few digits
+    // are closed, with a warning; separate pieces are refused.
+    const aggregate::SnapReport snap = aggregate::snap_near_contacts(agg, kSnapTolerance, kBondTolerance);
+    if (snap.components > 1)
+      throw Error(fmt::format("collide: aggregate file '{}' holds {} separate pieces (monomers touch when their centres "
+                              "are within 2a (1 + {:g})); a collision needs one connected aggregate",
+                              source.file, snap.components, kSnapTolerance));
+    if (!snap.converged)
+      throw Error(fmt::format("collide: aggregate file '{}': could not close its {} near-contacts (gaps up to {:.3g} of "
+                              "2a); write the file with more digits",
+                              source.file, snap.snapped, snap.largest_gap));
+    if (snap.snapped > 0)
+      std::fprintf(stderr, "sand: warning: %s: closed %zu near-contact(s) with gaps up to %.3g of a diameter "
+                           "(below %g) to touching\n",
+                   source.file.c_str(), snap.snapped, snap.largest_gap, kSnapTolerance);
   } else {
     aggregate::GeneratorSpec g = source.generator;
     g.monomer_radius = material.radius;
@@ -119,7 +138,7 @@ SetUp set_up(const CollisionSpec& spec) {
   physics::System& sys = *set.system;
   sys.reserve(set.start_positions.size());
   for (const auto& p : set.start_positions) sys.add_particle(p);
-  sys.bond_touching_pairs(1e-6);
+  sys.bond_touching_pairs(kBondTolerance);
 
   // Relax: contacts made at touching distance pull in to the JKR equilibrium. Damped at a rate
   // of 1/t_c (close to critical for the normal mode) until the kinetic energy is negligible

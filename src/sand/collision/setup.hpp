@@ -32,8 +32,15 @@ struct SetUp {
   std::size_t measure_orientations = 128;
 };
 
+/// Pairs of monomers whose centres are within 2a (1 + kBondTolerance) are bonded by set_up.
+inline constexpr double kBondTolerance = 1e-6;
+/// A file's pairs with gaps up to kSnapTolerance of 2a are near-contacts: load_source closes them
+/// (a file written with 6 significant digits has gaps of ~4e-6); farther apart is another piece.
+inline constexpr double kSnapTolerance = 1e-4;
+
 /// The aggregate a source describes (generated with the material's radius; a generator seed of 0
-/// is replaced by one derived from `seed` and `salt`). Throws sand::Error.
+/// is replaced by one derived from `seed` and `salt`). A file must hold one connected aggregate:
+/// near-contacts are closed (warning on stderr), several pieces are refused. Throws sand::Error.
 [[nodiscard]] aggregate::Aggregate load_source(const AggregateSource& source, const Material& material,
                                                std::uint64_t seed, std::uint64_t salt);
 
