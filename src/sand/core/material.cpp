@@ -59,6 +59,12 @@ Material Material::by_name(std::string_view name) {
   throw Error(fmt::format("material: unknown material name '{}' (known: quartz, ice)", name));
 }
 
+namespace {
+
+Material from_table(const toml::table& tbl, const std::string& path);
+
+}  // namespace
+
 Material Material::from_toml_file(const std::string& path) {
   toml::table tbl;
   try {
@@ -67,9 +73,29 @@ Material Material::from_toml_file(const std::string& path) {
     const auto& src = e.source();
     throw Error(fmt::format("material file {}:{}: {}", path, src.begin.line, e.description()));
   }
-  Material m = quartz();
+  return from_table(tbl, path);
+}
+
+Material Material::from_toml_string(std::string_view text, const std::string& source) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw Error(fmt::format("material file {}:{}: {}", source, src.begin.line, e.description()));
+  }
+  return from_table(tbl, source);
+}
+
+namespace {
+
+Material from_table(const toml::table& tbl, const std::string& path) {
+  Material m = Material::quartz();
   m.name = "custom";
-  for (const auto& [key, node] : tbl) {
+  for (const auto& entry : tbl) {
+    // not a structured binding: clang 14 cannot capture those in the lambda below
+    const auto& key = entry.first;
+    const auto& node = entry.second;
     const std::string k(key.str());
     const int line = static_cast<int>(node.source().begin.line);
     auto number = [&](units::Dimension dim) -> double {
@@ -116,6 +142,8 @@ Material Material::from_toml_file(const std::string& path) {
   }
   return m;
 }
+
+}  // namespace
 
 void Material::validate() const {
   require_positive(radius, "radius");

@@ -32,6 +32,8 @@ struct Material {
   /// TOML file with keys name, radius, density, surface_energy, youngs_modulus, poisson_ratio,
   /// xi_crit [, first_contact_energy, model]; values may carry units ("0.6um"). Throws sand::Error.
   [[nodiscard]] static Material from_toml_file(const std::string& path);
+  /// The same from TOML text; `source` names it in error messages.
+  [[nodiscard]] static Material from_toml_string(std::string_view text, const std::string& source = "material");
   /// Throws sand::Error naming the first invalid parameter.
   void validate() const;
 };
