@@ -27,6 +27,10 @@
 namespace sand::aggregate {
 namespace {
 
+constexpr double kMinRadius = 1e-10;  // [cm], 1e-3 nm
+constexpr double kMaxRadius = 1e5;    // [cm]
+constexpr double kMaxCentre = 1e9;    // [monomer radii]
+
 [[noreturn]] void fail(const std::string& name, std::size_t line, const std::string& why) {
   throw Error(fmt::format("{}:{}: {}", name, line, why));
 }
@@ -228,6 +232,14 @@ Aggregate parse_xyz(const std::string& text, const std::string& name, const Read
     }
     if (v[3] <= 0) fail(name, lineno, fmt::format("radius {} is not positive", tok[col_radius]));
     const double r = v[3] * scale;
+    // The neighbour grid (cell 2a) indexes cells with 64-bit integers: a radius near 0 or a
+    // centre ~1e300 radii out would overflow it (undefined behaviour), and neither is an aggregate.
+    if (!(r >= kMinRadius && r <= kMaxRadius))
+      fail(name, lineno, fmt::format("radius {} is outside [{:g}, {:g}] cm", tok[col_radius], kMinRadius, kMaxRadius));
+    for (int c = 0; c < 3; ++c)
+      if (!(std::abs(v[c] * scale) <= kMaxCentre * r))
+        fail(name, lineno, fmt::format("column {} '{}' is more than {:g} monomer radii from the origin", cols[c] + 1,
+                                       tok[cols[c]], kMaxCentre));
     if (i == 0) radius = r;
     else if (std::abs(r - radius) > 1e-9 * radius)
       fail(name, lineno, fmt::format("radius {} differs from the first monomer's {} (equal monomers only)", tok[col_radius],

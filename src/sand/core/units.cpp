@@ -74,7 +74,10 @@ double parse(std::string_view text, Dimension d, std::string_view what) {
                     (d == Dimension::dimensionless ? std::string("a pure number")
                                                    : "the expected kind (" + std::string(cgs_unit(d)) + ")"));
       }
-      return number * u.to_cgs;
+      const double cgs = number * u.to_cgs;
+      if (!std::isfinite(cgs) || (cgs == 0.0 && number != 0.0))
+        throw Error(std::string(what) + ": '" + s + "' is out of range in cgs (" + std::string(cgs_unit(d)) + ")");
+      return cgs;
     }
   }
   throw Error(std::string(what) + ": unknown unit '" + std::string(unit) + "' in '" + s + "'");

@@ -387,6 +387,16 @@ Study load_study(const std::string& path) {
 }
 
 std::vector<Task> expand(const Study& st) {
+  // Each task holds a full CollisionSpec (~1 KB): refuse a study whose axes multiply beyond
+  // kMaxTasks rather than allocate gigabytes (a product computed in double cannot overflow).
+  constexpr double kMaxTasks = 1e6;
+  const double count = static_cast<double>(st.classes.size()) * static_cast<double>(st.models.size()) *
+                       static_cast<double>(st.mass_ratios.size()) * static_cast<double>(st.velocities.size()) *
+                       static_cast<double>(st.b_fracs.size()) * static_cast<double>(st.orientations);
+  if (count > kMaxTasks)
+    throw Error(fmt::format("{}: the study has {:.4g} collisions (classes x models x mass_ratios x velocities x b_frac x "
+                            "orientations), more than the limit of {:.0g}; split it into several studies",
+                            st.path.empty() ? st.name : st.path, count, kMaxTasks));
   std::vector<Task> tasks;
   tasks.reserve(st.classes.size() * st.models.size() * st.mass_ratios.size() * st.velocities.size() * st.b_fracs.size() *
                 static_cast<std::size_t>(st.orientations));
