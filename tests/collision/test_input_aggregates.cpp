@@ -95,6 +95,7 @@ TEST(InputAggregates, SixDigitFileOfAGeneratedAggregateIsOnePiece) {
   aggregate::Aggregate snapped = raw;
   const auto rep = aggregate::snap_near_contacts(snapped, collision::kSnapTolerance, collision::kBondTolerance);
   EXPECT_EQ(rep.components, 1);
+  EXPECT_GT(rep.snapped, 0u);  // 6 digits do open gaps beyond the bonding tolerance
   EXPECT_TRUE(rep.converged);
   EXPECT_LT(rep.largest_gap, 1e-4);
   EXPECT_EQ(components(load(path), collision::kBondTolerance), 1);
