@@ -1,5 +1,5 @@
 # One GoogleTest program per stage: tests/<stage>/*.cpp -> test_<stage>.
-# Tests that take longer than a few seconds get the label "slow"; physics checks "physics".
+# Every test is labelled with its stage (ctest -L physics); the Python ones also "python".
 function(sand_add_stage_tests stage)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
   if(NOT sources)

@@ -120,6 +120,34 @@ TEST(Classify, EachBranch) {
   EXPECT_EQ(classify(in), "stretching");
 }
 
+TEST(Classify, BouncingNeedsEachRemnantToBeOneAggregatesOwn) {
+  ClassifyInput in;
+  in.n_total = 100;
+  in.touched = true;
+  in.fragment_sizes = {50, 50};
+  in.from_projectile = {50, 0};
+  EXPECT_EQ(classify(in), "bouncing");
+  in.from_projectile = {2, 47};  // each mostly one aggregate, 96% and 94%
+  EXPECT_EQ(classify(in), "bouncing");
+  in.from_projectile = {25, 25};  // a 50/50 split of mixed material
+  EXPECT_EQ(classify(in), "erosion");
+  in.fragment_sizes = {60, 40};
+  in.from_projectile = {0, 0};    // both from the target
+  EXPECT_EQ(classify(in), "erosion");
+}
+
+TEST(Classify, TwoMonomersThatStickAreHitAndStick) {
+  ClassifyInput in;
+  in.n_total = 2;
+  in.touched = true;
+  in.fragment_sizes = {2};
+  in.touching.phi_sigma = 0.5;
+  in.touching.gyration = {1, 0, 0};  // a dimer: no second axis, the ratios would be 0/0
+  in.final.phi_sigma = 0.6;  // the old code called a dimer with a tiny overlap change "compaction"
+  in.final.gyration = {1, 0, 0};
+  EXPECT_EQ(classify(in), "hit-and-stick");
+}
+
 TEST(SetUpGeometry, TwoMonomersTouchAtTheContactDistance) {
   const double r = 1.0;
   const std::vector<Vec3> one{{0, 0, 0}};

@@ -16,7 +16,7 @@ using sand::Material;
 
 TEST(Material, QuartzDerivedConstantsMatchTheSeed) {
   const auto d = sand::derive(Material::quartz());
-  // Values quoted in issue 2 / physics-notes section 1 (3 significant figures).
+  // Values from the seed's material table and docs/engine.md (3 significant figures).
   EXPECT_NEAR(d.E_roll, 8.88e-9, 0.01e-9);
   EXPECT_NEAR(d.E_br, 1.31e-8, 0.01e-8);
   EXPECT_NEAR(d.F_c, 7.07e-3, 0.01e-3);

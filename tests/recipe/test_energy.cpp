@@ -42,7 +42,7 @@ TEST(RecipeEnergy, MaterialScalesFromTheirFormulas) {
   EXPECT_NEAR(s.E_br, 2.8e3 * std::pow(gamma, 5.0 / 3) * std::pow(R, 4.0 / 3) / std::pow(E_star, 2.0 / 3), 1e-22);
   // the seed's Table material-properties prints E* = 2.78e11
   EXPECT_NEAR(E_star, 2.78e11, 0.005e11);
-  // physics-notes: E_br(scaled) = 1.310e-8 erg, E_roll = 8.883e-9 erg
+  // docs/recipe.md and docs/engine.md: E_br(scaled) = 1.310e-8 erg, E_roll = 8.883e-9 erg
   EXPECT_NEAR(s.E_br, 1.310e-8, 0.0005e-8);
   EXPECT_NEAR(s.E_roll, 8.883e-9, 0.0005e-9);
 }

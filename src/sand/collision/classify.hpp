@@ -8,9 +8,13 @@
 ///     compaction      phi_sigma rose by more than 5% over the two aggregates placed touching,
 ///     flattening      else the smallest gyration axis ratio lambda3/lambda2 fell by more than 20%,
 ///     stretching      else the largest ratio lambda1/lambda2 rose by more than 20%,
-///     hit-and-stick   otherwise (sticking with little restructuring);
+///     hit-and-stick   otherwise (sticking with little restructuring), and always when the
+///                     remnant or the touching pair has no second gyration axis (e.g. two
+///                     monomers: the shape ratios would be 0/0);
 ///   catastrophic-destruction  the largest fragment holds less than 10% of N;
-///   bouncing          exactly two large fragments and less than 1% of N in small ones;
+///   bouncing          exactly two large fragments and less than 1% of N in small ones, each
+///                     large fragment at least 90% from one aggregate and the two from
+///                     different ones (a split of mixed material is not a bounce: erosion);
 ///   erosion           the two largest fragments hold at least 90% of N (the seed's
 ///                     "two large fragments remain ... classified as erosion");
 ///   fragmentation     else the largest fragment holds less than half of N;
@@ -31,6 +35,9 @@ struct ClassifyInput {
   std::size_t n_total = 0;
   bool touched = false;
   std::vector<std::size_t> fragment_sizes;  // monomers per fragment, any order
+  /// Monomers of each fragment (same order) that came from the projectile; empty = unknown
+  /// (then two large fragments with little debris count as bouncing, as before).
+  std::vector<std::size_t> from_projectile;
   ShapeSummary touching;  // the two aggregates as placed at first touch
   ShapeSummary final;     // the single remnant (used when everything stuck)
 };

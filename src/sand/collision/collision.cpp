@@ -322,7 +322,7 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
     if (i < n1) ++from_projectile[static_cast<std::size_t>(labels[i])];
   }
   nlohmann::json fragments = nlohmann::json::array();
-  std::vector<std::size_t> sizes;
+  std::vector<std::size_t> sizes, sizes_from_projectile;
   ShapeSummary final_shape;
   double internal_kinetic = 0.0;
   for (const std::size_t f : order) {
@@ -342,6 +342,7 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
                          {"velocity", vec_json(motion[f].velocity)},
                          {"speed", norm(motion[f].velocity)}});
     sizes.push_back(motion[f].n);
+    sizes_from_projectile.push_back(from_projectile[f]);
     internal_kinetic += motion[f].internal_kinetic;
     if (sizes.size() == 1) {
       final_shape.phi_sigma = s.phi_sigma;
@@ -360,6 +361,7 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   ci.n_total = n;
   ci.touched = touched;
   ci.fragment_sizes = sizes;
+  ci.from_projectile = sizes_from_projectile;
   ci.touching = set.touching_shape;
   ci.final = final_shape;
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file first_contact.hpp
 /// The seed's extra dissipation when two monomers touch for the first time (Paszun & Dominik
-/// 2008, 2009), variant (A) of ../shared/physics-notes.md section 3: a fixed energy E_fc is
+/// 2008, 2009), variant (A) of docs/first-contact.md and docs/contact-models.md: a fixed energy E_fc is
 /// removed from the relative normal motion of the pair by an impulse along the contact normal,
 /// so that linear and angular momentum are unchanged (the impulse acts along the line of
 /// centres). With u = (v1 - v2).n_c (< 0 when approaching), reduced mass mu = m1 m2/(m1+m2):

@@ -12,7 +12,7 @@
 /// large rotation in one step, a JKR solve that needs a third iteration -- is left untouched
 /// and reported in the returned bit mask; the caller evaluates those with evaluate_pair from
 /// the unchanged state. So the batch never decides physics on its own: it is a faster
-/// evaluation of the branch-free path, and tests/physics/test_pair_batch.cpp checks that it
+/// evaluation of the branch-free path, and tests/physics/test_kernels.cpp (PairBatch) checks that it
 /// agrees with evaluate_pair lane by lane.
 #include <cstddef>
 #include <cstdint>
