@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sand/aggregate/cell_grid.hpp"
+#include "sand/aggregate/union_find.hpp"
 
 namespace sand::aggregate {
 
@@ -19,20 +20,14 @@ SnapReport snap_near_contacts(Aggregate& agg, double snap_tol, double bond_tol) 
 
   // Every pair within reach, and the pieces they make.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind sets(n);
   detail::CellGrid grid(reach);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
       const double d = norm(agg.positions[i] - agg.positions[j]);
       if (d > reach) return;
       pairs.emplace_back(j, i);
-      const auto ri = find(i), rj = find(j);
-      if (ri != rj) parent[std::max(ri, rj)] = std::min(ri, rj);
+      sets.unite(i, j);
       const double gap = (d - two_a) / two_a;
       if (gap > bond_tol) {
         ++rep.snapped;
@@ -41,8 +36,7 @@ SnapReport snap_near_contacts(Aggregate& agg, double snap_tol, double bond_tol) 
     });
     grid.insert(i, agg.positions[i]);
   }
-  rep.components = 0;
-  for (std::uint32_t i = 0; i < n; ++i) rep.components += find(i) == i ? 1 : 0;
+  rep.components = static_cast<int>(sets.count());
   if (rep.components > 1 || rep.snapped == 0) return rep;
 
   // Close the gaps: Gauss-Seidel sweeps over the near pairs, each pulled to d = 2a exactly.

@@ -31,6 +31,7 @@
 #include "sand/aggregate/cell_grid.hpp"
 #include "sand/aggregate/generators.hpp"
 #include "sand/aggregate/structure.hpp"
+#include "sand/aggregate/union_find.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/quaternion.hpp"
 #include "sand/core/rng.hpp"
@@ -311,32 +312,17 @@ double radius_of_gyration(const Aggregate& agg) {
 
 std::vector<int> touching_components(const Aggregate& agg, double tol) {
   const std::size_t n = agg.size();
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind sets(n);
   const double a = agg.monomer_radius;
   detail::CellGrid grid(2.0 * a * (1.0 + tol));
   const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
-      if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) {
-        const auto ri = find(i), rj = find(j);
-        if (ri != rj) parent[std::max(ri, rj)] = std::min(ri, rj);
-      }
+      if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) sets.unite(i, j);
     });
     grid.insert(i, agg.positions[i]);
   }
-  std::vector<int> label(n, -1), out(n);
-  int next = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto r = find(i);
-    if (label[r] < 0) label[r] = next++;
-    out[i] = label[r];
-  }
-  return out;
+  return sets.labels();
 }
 
 Structure measure(const Aggregate& agg, const MeasureOptions& opt) {

@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "sand/aggregate/structure.hpp"
+#include "sand/aggregate/union_find.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -12,28 +13,9 @@ namespace sand::collision {
 
 std::vector<int> connected_components(std::size_t n,
                                       std::span<const std::pair<std::uint32_t, std::uint32_t>> contacts) {
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t a) {
-    while (parent[a] != a) {
-      parent[a] = parent[parent[a]];
-      a = parent[a];
-    }
-    return a;
-  };
-  for (const auto& [i, j] : contacts) {
-    const std::uint32_t ri = find(i), rj = find(j);
-    if (ri != rj) parent[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
-  }
-  std::vector<int> label(n, -1);
-  std::vector<int> root_label(n, -1);
-  int next = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t r = find(static_cast<std::uint32_t>(i));
-    if (root_label[r] < 0) root_label[r] = next++;
-    label[i] = root_label[r];
-  }
-  return label;
+  aggregate::UnionFind sets(n);
+  for (const auto& [i, j] : contacts) sets.unite(i, j);
+  return sets.labels();
 }
 
 std::vector<FragmentMotion> fragment_motion(std::span<const int> labels, std::span<const Vec3> x,
