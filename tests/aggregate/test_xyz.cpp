@@ -1,6 +1,8 @@
 // Extended XYZ reader/writer: round trip and every malformed-input error (FILE:LINE: reason).
 #include <gtest/gtest.h>
 
+#include "sand/core/units.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -56,6 +58,16 @@ TEST(Xyz, UnitsAndColumnOrder) {
   EXPECT_DOUBLE_EQ(a.monomer_radius, 0.6e-4);
   EXPECT_DOUBLE_EQ(a.positions[1].x, 1.2e-4);
   EXPECT_EQ(a.info.at("note"), "a b");
+}
+
+TEST(Xyz, LengthUnitsComeFromTheProgramsUnitTable) {
+  for (const char* u : {"angstrom", "a", "A", "nm", "mm", "cm", "m", "micron"}) {
+    const double scale = std::string(u) == "a" ? 1e-8 : *sand::units::unit_to_cgs(u, sand::units::Dimension::length);
+    const std::string text = std::string("1\nProperties=species:S:1:pos:R:3:radius:R:1 units=") + u + "\nSi 2 0 0 1\n";
+    const sa::Aggregate a = sa::parse_xyz(text, "t.xyz");
+    EXPECT_DOUBLE_EQ(a.positions[0].x, 2 * scale) << u;
+  }
+  expect_error("1\nProperties=species:S:1:pos:R:3:radius:R:1 units=m/s\nSi 0 0 0 1\n", 2, "unknown units 'm/s'");
 }
 
 TEST(Xyz, MalformedInputNamesFileLineAndReason) {

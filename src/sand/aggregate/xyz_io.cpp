@@ -23,6 +23,7 @@
 #include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/cell_grid.hpp"
 #include "sand/core/error.hpp"
+#include "sand/core/units.hpp"
 
 namespace sand::aggregate {
 namespace {
@@ -130,12 +131,8 @@ std::string header_text(const nlohmann::json& v) {
 }
 
 double unit_scale(const std::string& u, const std::string& name) {
-  if (u == "cm") return 1.0;
-  if (u == "mm") return 0.1;
-  if (u == "um" || u == "micron" || u == "µm") return 1e-4;
-  if (u == "nm") return 1e-7;
-  if (u == "m") return 100.0;
-  if (u == "a" || u == "angstrom" || u == "Å") return 1e-8;
+  // The program's unit table (core/units.hpp), plus the format's lower-case "a" for angstrom.
+  if (const auto s = units::unit_to_cgs(u == "a" ? std::string("angstrom") : u, units::Dimension::length)) return *s;
   fail(name, 2, fmt::format("unknown units '{}' (expected cm, mm, um, nm, m or angstrom)", u));
 }
 

@@ -21,6 +21,7 @@ constexpr std::array kUnits{
     UnitEntry{"mm", Dimension::length, 0.1},        UnitEntry{"um", Dimension::length, 1e-4},
     UnitEntry{"micron", Dimension::length, 1e-4},   UnitEntry{"\xC2\xB5m", Dimension::length, 1e-4},
     UnitEntry{"nm", Dimension::length, 1e-7},       UnitEntry{"A", Dimension::length, 1e-8},
+    UnitEntry{"angstrom", Dimension::length, 1e-8}, UnitEntry{"\xC3\x85", Dimension::length, 1e-8},
     UnitEntry{"cm/s", Dimension::velocity, 1.0},    UnitEntry{"m/s", Dimension::velocity, 100.0},
     UnitEntry{"mm/s", Dimension::velocity, 0.1},    UnitEntry{"km/s", Dimension::velocity, 1e5},
     UnitEntry{"g", Dimension::mass, 1.0},           UnitEntry{"kg", Dimension::mass, 1e3},
@@ -55,6 +56,12 @@ std::string_view cgs_unit(Dimension d) {
     case Dimension::density: return "g/cm^3";
   }
   return "";
+}
+
+std::optional<double> unit_to_cgs(std::string_view unit, Dimension d) {
+  for (const auto& u : kUnits)
+    if (u.name == unit && u.dim == d) return u.to_cgs;
+  return std::nullopt;
 }
 
 double parse(std::string_view text, Dimension d, std::string_view what) {
