@@ -164,19 +164,18 @@ nlohmann::json Task::to_json(const Study& study) const {
   return j;
 }
 
-Study parse_study(const std::string& text, const std::string& source, const std::string& base_dir) {
-  Ctx ctx(source);
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    ctx.fail(e.source(), std::string(e.description()));
-  }
-  ctx.check_keys(root,
-                 {"name", "seed", "orientations", "aggregate_per_orientation", "material", "max_sim_time",
-                  "max_wall_seconds", "velocities", "b_frac", "mass_ratios", "models", "engine", "aggregate"},
-                 "the study");
-  Study st;
+namespace {
+
+// The steps of parse_study, in the order of the file's documentation (docs/study.md).
+
+const toml::node& need(const toml::table& root, const char* key, const std::string& source) {
+  auto n = root.get(key);
+  if (!n) throw Error(fmt::format("{}: missing key '{}'", source, key));
+  return *n;
+}
+
+/// name, seed, orientations, aggregate_per_orientation, material, the limits.
+void parse_settings(const toml::table& root, Ctx& ctx, Study& st, const std::string& source, const std::string& base_dir) {
   st.name = fs::path(source).stem().string();
   if (auto n = root.get("name")) st.name = ctx.string(*n, "name");
   if (auto n = root.get("seed")) {
@@ -211,13 +210,12 @@ Study parse_study(const std::string& text, const std::string& source, const std:
       ctx.fail(*n, fmt::format("key 'max_wall_seconds': must be >= 0, got {}", st.max_wall_seconds));
   }
 
-  auto need = [&](const char* key) -> const toml::node& {
-    auto n = root.get(key);
-    if (!n) throw Error(fmt::format("{}: missing key '{}'", source, key));
-    return *n;
-  };
+}
+
+/// The axes velocities, b_frac, mass_ratios (each value once).
+void parse_axes(const toml::table& root, Ctx& ctx, Study& st, const std::string& source, const std::string& base_dir) {
   {
-    const auto& n = need("velocities");
+    const auto& n = need(root, "velocities", source);
     st.velocities = ctx.quantities(n, units::Dimension::velocity, "velocities");
     for (double v : st.velocities)
       if (!(v > 0)) ctx.fail(n, fmt::format("key 'velocities': every velocity must be > 0, got {}", v));
@@ -247,6 +245,10 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   if (root.get("b_frac")) unique(st.b_fracs, "b_frac");
   if (root.get("mass_ratios")) unique(st.mass_ratios, "mass_ratios");
 
+}
+
+/// [engine] and the contact-model axis `models`.
+void parse_engine_and_models(const toml::table& root, Ctx& ctx, Study& st, const std::string& source, const std::string& base_dir) {
   if (auto n = root.get("engine")) {
     auto t = n->as_table();
     if (!t) ctx.fail(*n, "key 'engine' must be a table [engine]");
@@ -304,7 +306,11 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   }
   st.engine.model = st.models.front();
 
-  const auto& aggs = need("aggregate");
+}
+
+/// The [[aggregate]] classes.
+void parse_classes(const toml::table& root, Ctx& ctx, Study& st, const std::string& source, const std::string& base_dir) {
+  const auto& aggs = need(root, "aggregate", source);
   auto arr = aggs.as_array();
   if (!arr || arr->empty()) ctx.fail(aggs, "key 'aggregate': expected one or more [[aggregate]] tables");
   std::set<std::string> names;
@@ -373,6 +379,27 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                fmt::format("key 'mass_ratios': class '{}' reads its aggregates from files; its mass ratio is that of the files", c.name));
     st.classes.push_back(std::move(c));
   }
+}
+
+}  // namespace
+
+Study parse_study(const std::string& text, const std::string& source, const std::string& base_dir) {
+  Ctx ctx(source);
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    ctx.fail(e.source(), std::string(e.description()));
+  }
+  ctx.check_keys(root,
+                 {"name", "seed", "orientations", "aggregate_per_orientation", "material", "max_sim_time",
+                  "max_wall_seconds", "velocities", "b_frac", "mass_ratios", "models", "engine", "aggregate"},
+                 "the study");
+  Study st;
+  parse_settings(root, ctx, st, source, base_dir);
+  parse_axes(root, ctx, st, source, base_dir);
+  parse_engine_and_models(root, ctx, st, source, base_dir);
+  parse_classes(root, ctx, st, source, base_dir);
   return st;
 }
 
