@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -99,41 +100,11 @@ bool same_outcome(const std::vector<std::size_t>& a, const std::vector<std::size
   return dn <= std::max(1.0, settle_count_tolerance * static_cast<double>(b.size()));
 }
 
-}  // namespace
-
-nlohmann::json to_json(const CollisionSpec& spec) {
-  return {{"projectile", source_json(spec.projectile)},
-          {"target", source_json(spec.target)},
-          {"velocity", spec.velocity},
-          {"b_frac", spec.b_frac},
-          {"seed", spec.seed},
-          {"engine", engine_json(spec.engine)},
-          {"max_sim_time", spec.max_sim_time},
-          {"max_wall_seconds", spec.max_wall_seconds}};
-}
-
-nlohmann::json collide(const CollisionSpec& spec) { return collide(spec, CollideHooks{}); }
-
-nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto wall_seconds = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  if (!std::isfinite(spec.velocity) || spec.velocity <= 0.0) {
-    throw Error("collide: velocity must be positive and finite, got " + std::to_string(spec.velocity) + " cm/s");
-  }
-  if (!std::isfinite(spec.b_frac) || spec.b_frac < 0.0 || spec.b_frac >= 1.0) {
-    throw Error("collide: b-frac must be in [0, 1), got " + std::to_string(spec.b_frac));
-  }
-  spec.material.validate();
-  const DerivedConstants dc = derive(spec.material);
-
-  SetUp set = set_up(spec);
+/// The record's inputs and the collision's scales, before anything runs.
+nlohmann::json record_header(const CollisionSpec& spec, const SetUp& set, const DerivedConstants& dc,
+                             double impact_energy) {
   const std::size_t n1 = set.n1, n2 = set.n2, n = n1 + n2;
   const double reduced_n = static_cast<double>(n1) * static_cast<double>(n2) / static_cast<double>(n);
-  const double mu = dc.mass * reduced_n;
-  const double impact_energy = 0.5 * mu * spec.velocity * spec.velocity;  // [erg]
-
   nlohmann::json out;
   out["program"] = program_info();
   out["material"] = material_json(spec.material);
@@ -163,32 +134,30 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   out["E_over_Nmu_Ebr"] = impact_energy / (reduced_n * dc.E_br);
   out["E_over_Eroll"] = impact_energy / dc.E_roll;
 
-  physics::System& sys = *set.system;
-  const double dt = sys.dt();
-  const double r_sum = set.projectile_structure.r_out + set.target_structure.r_out;
-  const double crossing_time = r_sum / spec.velocity;
-  const double quiet_window = std::max(3000.0 * dt, 0.2 * crossing_time);
-  const double max_time = spec.max_sim_time > 0.0 ? spec.max_sim_time : 10.0 * crossing_time + 10.0 * quiet_window;
+  return out;
+}
 
-  const physics::EnergyBudget initial = sys.energy();
-  const Vec3 p0 = sys.momentum(), l0 = sys.angular_momentum();
-  const std::uint64_t made0 = sys.contacts_made(), broken0 = sys.contacts_broken();
-  if (hooks.initial_positions) hooks.initial_positions->assign(sys.positions().begin(), sys.positions().end());
-
-  std::ofstream frames;
-  if (!spec.frames_file.empty()) {
-    frames.open(spec.frames_file);
-    if (!frames) throw Error("collide: cannot write frames file '" + spec.frames_file + "'");
-    frames.precision(10);
-  }
-  const std::uint64_t frame_every =
-      spec.frame_every > 0 ? spec.frame_every : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(max_time / dt / 200));
-
-  std::string settle_reason;
+/// What the run until the outcome has settled (or a limit) found.
+struct RunOutcome {
+  std::string reason;
   bool touched = false;
   std::size_t pairs_meeting_later = 0;  // large-fragment pairs that can meet only after the time limit
+};
+
+/// Steps the system until the outcome has settled (docs/collision.md, "Settling"), the aggregates
+/// missed, or a limit was reached; writes frames on the way.
+RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, const SetUp& set,
+                             const DerivedConstants& dc, const CollideHooks& hooks, double quiet_window,
+                             double max_time, std::ofstream& frames, std::uint64_t frame_every, std::uint64_t made0,
+                             const std::function<double()>& wall_seconds) {
+  RunOutcome res;
+  std::string& settle_reason = res.reason;
+  bool& touched = res.touched;
+  std::size_t& pairs_meeting_later = res.pairs_meeting_later;
   std::vector<int> labels;
   std::vector<FragmentMotion> motion;
+  const std::size_t n1 = set.n1, n2 = set.n2, n = n1 + n2;
+  const double dt = sys.dt();
   if (!set.will_touch) {
     settle_reason = "miss: the straight-line paths never bring two monomers into contact";
   } else {
@@ -304,9 +273,27 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
       }
     }
   }
+  return res;
+}
+
+/// The fragments at the end: measured, largest first, classified.
+struct FragmentTable {
+  nlohmann::json fragments = nlohmann::json::array();
+  std::vector<std::size_t> sizes;  // largest first
+  std::vector<int> labels;         // fragment label of every monomer (connected_components order)
+  double internal_kinetic = 0.0;   // [erg]
+  std::string classification;
+};
+
+FragmentTable final_fragments(const physics::System& sys, const CollisionSpec& spec, const SetUp& set,
+                              const DerivedConstants& dc, const CollideHooks& hooks, bool touched,
+                              std::ofstream& frames) {
+  const std::size_t n1 = set.n1, n = set.n1 + set.n2;
+  FragmentTable table;
+  std::vector<int>& labels = table.labels;
   const auto contacts = sys.contacts();
   labels = connected_components(n, contacts);
-  motion = fragment_motion(labels, sys.positions(), sys.velocities(), sys.angular_velocities(), dc.mass,
+  const std::vector<FragmentMotion> motion = fragment_motion(labels, sys.positions(), sys.velocities(), sys.angular_velocities(), dc.mass,
                            dc.moment_of_inertia);
   if (frames.is_open()) write_frame(frames, sys, labels, n1);
 
@@ -321,10 +308,11 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
     members[static_cast<std::size_t>(labels[i])].push_back(x[i]);
     if (i < n1) ++from_projectile[static_cast<std::size_t>(labels[i])];
   }
-  nlohmann::json fragments = nlohmann::json::array();
-  std::vector<std::size_t> sizes, sizes_from_projectile;
+  nlohmann::json& fragments = table.fragments;
+  std::vector<std::size_t>& sizes = table.sizes;
+  std::vector<std::size_t> sizes_from_projectile;
   ShapeSummary final_shape;
-  double internal_kinetic = 0.0;
+  double& internal_kinetic = table.internal_kinetic;
   for (const std::size_t f : order) {
     aggregate::Aggregate piece;
     piece.positions = members[f];
@@ -364,14 +352,84 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   ci.from_projectile = sizes_from_projectile;
   ci.touching = set.touching_shape;
   ci.final = final_shape;
+  table.classification = classify(ci);
+  return table;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const CollisionSpec& spec) {
+  return {{"projectile", source_json(spec.projectile)},
+          {"target", source_json(spec.target)},
+          {"velocity", spec.velocity},
+          {"b_frac", spec.b_frac},
+          {"seed", spec.seed},
+          {"engine", engine_json(spec.engine)},
+          {"max_sim_time", spec.max_sim_time},
+          {"max_wall_seconds", spec.max_wall_seconds}};
+}
+
+nlohmann::json collide(const CollisionSpec& spec) { return collide(spec, CollideHooks{}); }
+
+nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto wall_seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  if (!std::isfinite(spec.velocity) || spec.velocity <= 0.0) {
+    throw Error("collide: velocity must be positive and finite, got " + std::to_string(spec.velocity) + " cm/s");
+  }
+  if (!std::isfinite(spec.b_frac) || spec.b_frac < 0.0 || spec.b_frac >= 1.0) {
+    throw Error("collide: b-frac must be in [0, 1), got " + std::to_string(spec.b_frac));
+  }
+  spec.material.validate();
+  const DerivedConstants dc = derive(spec.material);
+
+  SetUp set = set_up(spec);
+  const std::size_t n1 = set.n1, n2 = set.n2, n = n1 + n2;
+  const double reduced_n = static_cast<double>(n1) * static_cast<double>(n2) / static_cast<double>(n);
+  const double mu = dc.mass * reduced_n;
+  const double impact_energy = 0.5 * mu * spec.velocity * spec.velocity;  // [erg]
+
+  nlohmann::json out = record_header(spec, set, dc, impact_energy);
+
+  physics::System& sys = *set.system;
+  const double dt = sys.dt();
+  const double r_sum = set.projectile_structure.r_out + set.target_structure.r_out;
+  const double crossing_time = r_sum / spec.velocity;
+  const double quiet_window = std::max(3000.0 * dt, 0.2 * crossing_time);
+  const double max_time = spec.max_sim_time > 0.0 ? spec.max_sim_time : 10.0 * crossing_time + 10.0 * quiet_window;
+
+  const physics::EnergyBudget initial = sys.energy();
+  const Vec3 p0 = sys.momentum(), l0 = sys.angular_momentum();
+  const std::uint64_t made0 = sys.contacts_made(), broken0 = sys.contacts_broken();
+  if (hooks.initial_positions) hooks.initial_positions->assign(sys.positions().begin(), sys.positions().end());
+
+  std::ofstream frames;
+  if (!spec.frames_file.empty()) {
+    frames.open(spec.frames_file);
+    if (!frames) throw Error("collide: cannot write frames file '" + spec.frames_file + "'");
+    frames.precision(10);
+  }
+  const std::uint64_t frame_every =
+      spec.frame_every > 0 ? spec.frame_every : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(max_time / dt / 200));
+
+  const RunOutcome run =
+      run_until_settled(sys, spec, set, dc, hooks, quiet_window, max_time, frames, frame_every, made0, wall_seconds);
+  const bool touched = run.touched;
+  const std::string& settle_reason = run.reason;
+  const std::size_t pairs_meeting_later = run.pairs_meeting_later;
+  const FragmentTable table = final_fragments(sys, spec, set, dc, hooks, touched, frames);
+  const std::vector<int>& labels = table.labels;
+  const std::vector<std::size_t>& sizes = table.sizes;
 
   const physics::EnergyBudget final_budget = sys.energy();
   const Vec3 p1 = sys.momentum(), l1 = sys.angular_momentum();
   const double momentum_scale = mu * spec.velocity;
-  out["fragments"] = fragments;
+  out["fragments"] = table.fragments;
   out["n_fragments"] = sizes.size();
   out["largest_fraction"] = static_cast<double>(sizes.front()) / static_cast<double>(n);
-  out["classification"] = classify(ci);
+  out["classification"] = table.classification;
   out["touched"] = touched;
   out["settled"] = settle_reason.rfind("not settled", 0) != 0;
   out["settle_reason"] = settle_reason;
@@ -394,7 +452,7 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   out["energy"] = {{"impact", impact_energy},
                    {"initial", budget_json(initial)},
                    {"final", budget_json(final_budget)},
-                   {"internal_kinetic", internal_kinetic},
+                   {"internal_kinetic", table.internal_kinetic},
                    {"closure", (final_budget.total() - initial.total()) / impact_energy}};
   // Flat copies of the dissipated channels for sweeps and tables.
   for (const auto& key : {"dissipated_rolling", "dissipated_sliding", "dissipated_twisting", "dissipated_breaking",
