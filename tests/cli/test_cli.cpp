@@ -2,6 +2,8 @@
 // non-zero exit (never a crash or a hang).
 #include <gtest/gtest.h>
 
+#include "run_sand.hpp"
+
 #include <array>
 #include <cstdio>
 #include <string>
@@ -9,28 +11,9 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using sand_test::count_lines;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string("timeout 60 ") + SAND_BINARY + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+sand_test::CliResult run(const std::string& args) { return sand_test::run_sand(args, 60); }
 
 }  // namespace
 

@@ -16,36 +16,14 @@
 
 #include "sand/cli/checks.hpp"
 
+#include "run_sand.hpp"
+
 namespace {
 
-struct Result {
-  int code = -1;
-  bool signalled = false;
-  std::string err;  // stderr only
-  double seconds = 0;
-};
+using sand_test::count_lines;
 
-Result run(const std::string& args) {
-  // stderr into the pipe, stdout dropped; `timeout` turns a hang into exit 124.
-  const std::string cmd = std::string("timeout 20 ") + SAND_BINARY + " " + args + " 2>&1 >/dev/null";
-  Result r;
-  const auto t0 = std::chrono::steady_clock::now();
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.err += buf.data();
-  const int status = pclose(p);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.signalled = WIFSIGNALED(status);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+// stderr only, stdout dropped.
+sand_test::CliResult run(const std::string& args) { return sand_test::run_sand(args, 20, "2>&1 >/dev/null"); }
 
 struct Case {
   const char* args;
@@ -143,7 +121,7 @@ TEST(CliLimits, BadCommandLinesGiveOneLineAndExitOne) {
   };
   // Four at a time: each is a process start, and the suite has to stay fast on two cores.
   const std::size_t n = std::size(bad_cases);
-  std::vector<Result> results(n);
+  std::vector<sand_test::CliResult> results(n);
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> team;
   for (int t = 0; t < 4; ++t)
@@ -154,14 +132,14 @@ TEST(CliLimits, BadCommandLinesGiveOneLineAndExitOne) {
   double total = 0, worst = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const auto& c = bad_cases[k];
-    const Result& r = results[k];
+    const sand_test::CliResult& r = results[k];
     total += r.seconds;
     worst = std::max(worst, r.seconds);
     EXPECT_FALSE(r.signalled) << c[0];
-    EXPECT_EQ(r.code, 1) << "sand " << c[0] << "\n" << r.err;
-    EXPECT_EQ(count_lines(r.err), 1) << "sand " << c[0] << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind("sand: error: ", 0), 0u) << "sand " << c[0] << "\n" << r.err;
-    EXPECT_NE(r.err.find(c[1]), std::string::npos) << "sand " << c[0] << "\n" << r.err;
+    EXPECT_EQ(r.code, 1) << "sand " << c[0] << "\n" << r.out;
+    EXPECT_EQ(count_lines(r.out), 1) << "sand " << c[0] << "\n" << r.out;
+    EXPECT_EQ(r.out.rfind("sand: error: ", 0), 0u) << "sand " << c[0] << "\n" << r.out;
+    EXPECT_NE(r.out.find(c[1]), std::string::npos) << "sand " << c[0] << "\n" << r.out;
     EXPECT_LT(r.seconds, 5.0) << "sand " << c[0];
   }
   std::printf("%zu bad command lines, %.2f s of runs in all, slowest %.2f s\n", n, total, worst);

@@ -2,6 +2,8 @@
 // output, and refuses an unknown name with one line.
 #include <gtest/gtest.h>
 
+#include "run_sand.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -11,22 +13,7 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-
-Result run_sand(const std::string& args) {
-  const std::string cmd = std::string("timeout 120 ") + SAND_BINARY + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+sand_test::CliResult run_sand(const std::string& args) { return sand_test::run_sand(args, 120); }
 
 }  // namespace
 
