@@ -41,12 +41,12 @@ if(SAND_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SAND_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SAND_GIT_REVISION)
-  set(SAND_GIT_REVISION "unknown")
-endif()
-configure_file(src/sand/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sand/core/version.hpp @ONLY)
+# The git revision is read at build time, not configure time (cmake/SandVersion.cmake).
+add_custom_target(sand_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/SandVersion.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/sand/core/version.hpp
+  COMMENT "git revision for sand --version and the records")
 
 if(SAND_ENABLE_TESTING)
   enable_testing()

@@ -32,6 +32,21 @@ TEST(Cli, VersionNamesTheProgram) {
   EXPECT_NE(r.out.find("sand 0."), std::string::npos);
 }
 
+// The revision a record names must be the checkout's HEAD at build time, not at configure time
+// (a stale one made records claim an older commit). Skipped outside a git checkout.
+TEST(Cli, VersionNamesTheCheckedOutRevision) {
+  FILE* p = popen("git -C " SAND_SOURCE_DIR " rev-parse --short=7 HEAD 2>/dev/null", "r");
+  ASSERT_NE(p, nullptr);
+  char buf[64] = {};
+  const bool got = fgets(buf, sizeof buf, p) != nullptr;
+  pclose(p);
+  if (!got) GTEST_SKIP() << "not a git checkout";
+  std::string head(buf);
+  while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+  const auto r = run("--version");
+  EXPECT_NE(r.out.find("(" + head), std::string::npos) << r.out << " vs HEAD " << head;
+}
+
 TEST(Cli, UnknownSubcommandOrOptionFails) {
   EXPECT_NE(run("frobnicate").code, 0);
   EXPECT_NE(run("collide tpca:n=3 tpca:n=3 --v 1 --no-such-option").code, 0);
