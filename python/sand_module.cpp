@@ -331,7 +331,8 @@ py::dict sweep_py(const std::string& study_path, const std::string& out, int job
 // The same JSON as `sand analyse --json` (src/sand/cli/cmd_analyse.cpp).
 py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& model, int bins_per_decade, int min_bins,
                     double split, const std::string& b_weights, bool exclude_misses, const std::string& slope_fit,
-                    bool allow_mixed_versions, const std::string& hdf5) {
+                    bool allow_mixed_versions, const std::string& hdf5, int bootstrap, double interval_level,
+                    std::uint64_t bootstrap_seed) {
   if (inputs.empty()) throw py::value_error("results: give at least one results file");
   if (bins_per_decade < 1 || bins_per_decade > 100)
     throw py::value_error(fmt::format("bins_per_decade must be in [1, 100], got {}", bins_per_decade));
@@ -344,6 +345,12 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.exclude_misses = exclude_misses;
   o.model = model;
   o.allow_mixed_versions = allow_mixed_versions;
+  if (bootstrap < 0 || bootstrap > 100000) throw py::value_error(fmt::format("bootstrap must be in [0, 100000], got {}", bootstrap));
+  if (!(interval_level >= 0.01 && interval_level <= 0.999))
+    throw py::value_error(fmt::format("interval must be in [0.01, 0.999], got {}", interval_level));
+  o.bootstrap = bootstrap;
+  o.interval_level = interval_level;
+  o.bootstrap_seed = bootstrap_seed;
   if (slope_fit == "likelihood")
     o.slope_fit = sand::study::SlopeFit::likelihood;
   else if (slope_fit == "bins")
@@ -368,24 +375,7 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
       }
     if (records.empty()) throw sand::Error(fmt::format("'{}': no results yet", inputs.front()));
     const sand::study::Analysis an = sand::study::analyse(records, o);
-    j = {{"program", sand::program_info()},
-         {"inputs",
-          {{"results", inputs},
-           {"study", study_name},
-           {"bins_per_decade", o.bins_per_decade},
-           {"min_bins", o.min_bins},
-           {"split", o.split},
-           {"b_weights", b_weights},
-           {"exclude_misses", o.exclude_misses},
-           {"model", o.model},
-           {"slope_fit", slope_fit},
-           {"allow_mixed_versions", o.allow_mixed_versions}}},
-         {"collisions", an.records},
-         {"duplicates", an.duplicates}};
-    j["points"] = json::array();
-    for (const auto& p : an.averaged) j["points"].push_back(sand::study::point_json(p));
-    j["per_b"] = json::array();
-    for (const auto& p : an.per_b) j["per_b"].push_back(sand::study::point_json(p));
+    j = sand::study::analysis_json(an, o, inputs, study_name, sand::program_info());
     if (!hdf5.empty()) sand::study::write_analysis_hdf5(hdf5, j, an);
   }
   return to_py(j).cast<py::dict>();
@@ -546,7 +536,8 @@ naming the first invalid input.)");
         py::arg("errors"));
   m.def("analyse", &analyse_py, py::arg("results"), py::arg("model"), py::arg("bins_per_decade"), py::arg("min_bins"),
         py::arg("split"), py::arg("b_weights"), py::arg("exclude_misses"), py::arg("slope_fit"),
-        py::arg("allow_mixed_versions"), py::arg("hdf5"));
+        py::arg("allow_mixed_versions"), py::arg("hdf5"), py::arg("bootstrap"), py::arg("interval"),
+        py::arg("bootstrap_seed"));
   m.def("have_hdf5", &sand::study::have_hdf5, "whether this build writes HDF5 (analyse(..., hdf5=FILE))");
 
   auto recipe = m.def_submodule("recipe", "the collision recipe (also importable as sand.recipe)");

@@ -278,7 +278,8 @@ _POINT_ARRAYS = ("F_m_over_m0", "F", "b_values")
 
 
 def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_weights="midpoint",
-            exclude_misses=False, slope_fit="likelihood", allow_mixed_versions=False, hdf5=None):
+            exclude_misses=False, slope_fit="likelihood", allow_mixed_versions=False, hdf5=None,
+            bootstrap=200, interval=0.68, bootstrap_seed=2009):
     """Impact-parameter averages, F(m), the seed's fits (`sand analyse RESULTS.jsonl --json`).
 
     results          a results file (JSON lines) or a list of them (merged without duplicates)
@@ -294,12 +295,16 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     hdf5             also write the analysis to this HDF5 file (`sand analyse --hdf5 FILE`:
                      points, per-b points, F(m), recipe tables; units and provenance as
                      attributes; docs/study.md)
+    bootstrap        replicates per point for the intervals (orientations redrawn at each b;
+                     0 = none; docs/study.md, "Uncertainties")
+    interval         central share of the replicates each interval holds
+    bootstrap_seed   seed of the bootstrap draws
 
     Returns the CLI's JSON as a dict (program, inputs, collisions, duplicates, points, per_b),
     with each point's F_m_over_m0 (bin centres [m0]), F (mass fraction per ln m) and b_values as
     numpy arrays, plus 'table' and 'table_per_b': dicts of numpy arrays, one entry per point for
     every scalar key (velocity [cm/s], mass_ratio, E_over_N_Ebr, q, M_r, M_G, sigma_G, ...;
-    None -> NaN)."""
+    None -> NaN; each point's interval as <quantity>_lo and <quantity>_hi)."""
     if isinstance(results, (str, _os.PathLike)):
         results = [results]
     files = [_os.fspath(r) for r in results]
@@ -307,7 +312,9 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
         parse_contact_model(model)
     j = _sand.analyse(files, model or "", _count(bins_per_decade, "bins_per_decade", 1), _count(min_bins, "min_bins", 2),
                       quantity(split, "dimensionless", "split"), b_weights, bool(exclude_misses), slope_fit,
-                      bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5))
+                      bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5),
+                      _count(bootstrap, "bootstrap", 0), quantity(interval, "dimensionless", "interval"),
+                      _count(bootstrap_seed, "bootstrap_seed", 0))
     for key, table in (("points", "table"), ("per_b", "table_per_b")):
         for p in j[key]:
             for k in _POINT_ARRAYS:
@@ -322,6 +329,12 @@ def _columns(points):
         return cols
     for k, v in points[0].items():
         if k in _POINT_ARRAYS:
+            continue
+        if k == "interval":  # {quantity: [lo, hi]} -> columns <quantity>_lo, <quantity>_hi
+            for q in v:
+                for end, i in (("lo", 0), ("hi", 1)):
+                    cols[q + "_" + end] = _np.array([p["interval"].get(q, [_math.nan] * 2)[i] for p in points],
+                                                    dtype=_np.float64)
             continue
         vals = [p[k] for p in points]
         if k == "b_frac":

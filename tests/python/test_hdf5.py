@@ -31,6 +31,10 @@ def compare_points(group, points):
                 assert lens[i] == len(want)
                 np.testing.assert_array_equal(ds[i, : lens[i]], want)
                 assert np.isnan(ds[i, lens[i]:]).all()
+        elif key == "interval":  # {quantity: [lo, hi]} -> group of (n, 2) datasets
+            for q in points[0][key]:
+                want = np.asarray([p[key][q] for p in points], dtype=float)
+                np.testing.assert_array_equal(ds[q][()], want)
         elif key == "b_frac":
             want = [np.nan if p[key] == "averaged" else p[key] for p in points]
             np.testing.assert_array_equal(ds[()], np.asarray(want, dtype=float))

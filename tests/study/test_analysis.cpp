@@ -331,3 +331,127 @@ TEST(Analyse, TablesOverTheMassRatio) {
 }
 
 }  // namespace
+
+// Bootstrap intervals (analysis.hpp, FitOptions::bootstrap): on a stratified mean the interval
+// must have the width of the textbook standard error, sqrt(sum_b w_b^2 s_b^2 / n_b).
+namespace {
+
+std::vector<json> stratified_records(int orientations, std::uint64_t seed) {
+  sand::Rng rng(seed);
+  std::vector<json> rs;
+  int id = 0;
+  for (double b : {0.0, 0.5, 0.9})
+    for (int k = 0; k < orientations; ++k) {
+      // The largest fragment holds L of 100 monomers, L uniform in 55 .. 95 (spread grows with b).
+      const int spread = b == 0.0 ? 10 : b == 0.5 ? 20 : 40;
+      const int L = 95 - static_cast<int>(rng.below(static_cast<std::uint64_t>(spread) + 1));
+      rs.push_back(record(std::to_string(id++), b, k, {{L, 0.2}, {100 - L, 0.2}}));
+    }
+  return rs;
+}
+
+}  // namespace
+
+TEST(Bootstrap, IntervalOfAStratifiedMeanHasItsStandardError) {
+  const int n = 8;
+  const auto rs = stratified_records(n, 11);
+  FitOptions o;
+  o.bootstrap = 20000;
+  const Analysis a = analyse(rs, o);
+  ASSERT_EQ(a.averaged.size(), 1u);
+  const Point& p = a.averaged[0];
+  EXPECT_TRUE(p.interval_complete);
+  // The standard error of the b-weighted mean of the largest fraction, from the per-b points.
+  const std::vector<double> w = b_weights({0.0, 0.5, 0.9});
+  double var = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    std::vector<double> x;
+    for (const auto& r : rs)
+      if (r["task"]["b_frac"].get<double>() == std::vector<double>{0.0, 0.5, 0.9}[k])
+        x.push_back(r["fragments"][0]["n"].get<double>() / 100.0);
+    const double mean = sum(x) / n;
+    double s2 = 0;
+    for (double xi : x) s2 += (xi - mean) * (xi - mean);
+    s2 /= n - 1;
+    var += w[k] * w[k] * s2 / n;
+  }
+  const double se = std::sqrt(var);
+  const auto& iv = p.interval.at("largest_fraction");
+  // A 68 % interval of a near-normal spread is +- 1 standard error; drawing n (not n - 1) per
+  // stratum would make it sqrt(7/8) = 0.935 as wide.
+  EXPECT_NEAR(0.5 * (iv.hi - iv.lo) / se, 1.0, 0.03) << "lo " << iv.lo << " hi " << iv.hi << " se " << se;
+  EXPECT_LT(iv.lo, p.fit.largest_fraction);
+  EXPECT_GT(iv.hi, p.fit.largest_fraction);
+  for (const char* q : kIntervalQuantities) EXPECT_EQ(p.interval.count(q), 1u) << q;
+}
+
+TEST(Bootstrap, OneOrientationGivesNoSpreadAndIsMarkedIncomplete) {
+  FitOptions o;
+  o.bootstrap = 200;
+  const Analysis a = analyse(stratified_records(1, 3), o);
+  ASSERT_EQ(a.averaged.size(), 1u);
+  const Point& p = a.averaged[0];
+  EXPECT_FALSE(p.interval_complete);
+  const auto& iv = p.interval.at("M_G");
+  EXPECT_DOUBLE_EQ(iv.lo, p.fit.M_G);
+  EXPECT_DOUBLE_EQ(iv.hi, p.fit.M_G);
+  const json j = point_json(p);
+  EXPECT_EQ(j["interval_complete"], false);
+  EXPECT_EQ(j["bootstrap_replicates"], 200);
+}
+
+TEST(Bootstrap, TheSameSeedGivesTheSameIntervals) {
+  const auto rs = stratified_records(4, 5);
+  FitOptions o;
+  o.bootstrap = 300;
+  const auto a1 = analyse(rs, o), a2 = analyse(rs, o);
+  o.bootstrap_seed = 7;
+  const auto a3 = analyse(rs, o);
+  const auto i1 = a1.averaged[0].interval.at("M_G"), i2 = a2.averaged[0].interval.at("M_G"),
+             i3 = a3.averaged[0].interval.at("M_G");
+  EXPECT_EQ(i1.lo, i2.lo);
+  EXPECT_EQ(i1.hi, i2.hi);
+  EXPECT_TRUE(i1.lo != i3.lo || i1.hi != i3.hi);
+}
+
+// The interval tables are written beside the estimates and the comparison counts the seed's
+// cells that fall inside them.
+TEST(Bootstrap, ComparisonCountsTheSeedCellsInsideOurIntervals) {
+  std::vector<json> rs;
+  int id = 0;
+  sand::Rng rng(1);
+  for (double v : {100.0, 400.0})
+    for (auto [cls, phi] : {std::pair{"fluffy", 0.155}, std::pair{"compact", 0.251}})
+      for (double b : {0.0, 0.5})
+        for (int k = 0; k < 4; ++k) {
+          const int L = 60 + static_cast<int>(rng.below(30));
+          rs.push_back(record(std::to_string(id++), b, k, {{L, 0.2}, {100 - L - 2, 0.3}, {1, 1.0}, {1, 1.0}}, v, cls, phi));
+        }
+  FitOptions o;
+  o.bootstrap = 400;
+  const Analysis a = analyse(rs, o);
+  const auto base = std::filesystem::temp_directory_path() / ("sand-study-interval-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  const std::string dir = (base / "ours").string(), ref = (base / "ref").string();
+  (void)write_tables(a, dir, {{"study", "t"}, {"interval_level", 0.68}});
+  const auto lo = sand::recipe::read_table(dir + "/interval/global_M_G_lo.csv");
+  const auto hi = sand::recipe::read_table(dir + "/interval/global_M_G_hi.csv");
+  EXPECT_NE(lo.meta_value("interval").find("400 replicates"), std::string::npos) << lo.meta_value("interval");
+  // The reference: our own estimates, one cell moved far outside its interval.
+  std::filesystem::create_directories(ref);
+  auto t = sand::recipe::read_table(dir + "/global_M_G.csv");
+  for (std::size_t i = 0; i < t.n_rows(); ++i)
+    for (std::size_t j = 0; j < t.n_cols(); ++j) {
+      EXPECT_LE(lo.at(i, j), t.at(i, j));
+      EXPECT_GE(hi.at(i, j), t.at(i, j));
+    }
+  t.values[0] = hi.at(0, 0) + 0.2;
+  sand::recipe::write_table(ref + "/global_M_G.csv", t);
+  json cells;
+  const std::string report = compare_tables(dir, ref, cells);
+  EXPECT_NE(report.find("inside our interval in 3 of 4 cells"), std::string::npos) << report;
+  int outside = 0;
+  for (const auto& c : cells) outside += c.value("seed_inside", true) ? 0 : 1;
+  EXPECT_EQ(outside, 1);
+  std::filesystem::remove_all(base);
+}

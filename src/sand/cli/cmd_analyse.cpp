@@ -38,6 +38,9 @@ struct AnalyseArgs {
   std::string slope_fit = "likelihood";
   double split = 0.25;
   std::string hdf5;                // also write the analysis as HDF5 here
+  int bootstrap = 200;             // replicates per point for the intervals (0 = none)
+  double interval_level = 0.68;
+  std::uint64_t bootstrap_seed = 2009;
 };
 
 std::string fmt_num(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("nan"); }
@@ -111,6 +114,9 @@ void run(const AnalyseArgs& a) {
   o.exclude_misses = a.exclude_misses;
   o.model = a.model;
   o.allow_mixed_versions = a.allow_mixed_versions;
+  o.bootstrap = a.bootstrap;
+  o.interval_level = a.interval_level;
+  o.bootstrap_seed = a.bootstrap_seed;
   if (a.slope_fit == "likelihood")
     o.slope_fit = study::SlopeFit::likelihood;
   else if (a.slope_fit == "bins")
@@ -134,24 +140,7 @@ void run(const AnalyseArgs& a) {
   if (records.empty()) throw Error(fmt::format("'{}': no results yet", a.inputs.front()));
   const study::Analysis an = study::analyse(records, o);
 
-  nlohmann::json j = {{"program", program_info()},
-                      {"inputs",
-                       {{"results", a.inputs},
-                        {"study", study_name},
-                        {"bins_per_decade", o.bins_per_decade},
-                        {"min_bins", o.min_bins},
-                        {"split", o.split},
-                        {"b_weights", a.b_scheme},
-                        {"exclude_misses", o.exclude_misses},
-                        {"model", o.model},
-                        {"slope_fit", a.slope_fit},
-                        {"allow_mixed_versions", o.allow_mixed_versions}}},
-                      {"collisions", an.records},
-                      {"duplicates", an.duplicates}};
-  j["points"] = nlohmann::json::array();
-  for (const auto& p : an.averaged) j["points"].push_back(study::point_json(p));
-  j["per_b"] = nlohmann::json::array();
-  for (const auto& p : an.per_b) j["per_b"].push_back(study::point_json(p));
+  nlohmann::json j = study::analysis_json(an, o, a.inputs, study_name, program_info());
 
   if (!a.hdf5.empty()) study::write_analysis_hdf5(a.hdf5, j, an);
 
@@ -159,7 +148,8 @@ void run(const AnalyseArgs& a) {
   std::string ref = a.compare;
   if (!a.out_dir.empty()) {
     fs::create_directories(a.out_dir);
-    const auto tables = study::write_tables(an, a.out_dir + "/tables", {{"program", program_info()}, {"study", study_name}});
+    const nlohmann::json prov = study::table_provenance(j);
+    const auto tables = study::write_tables(an, a.out_dir + "/tables", prov);
     j["tables"] = tables;
     if (!ref.empty()) {
       nlohmann::json cells;
@@ -215,6 +205,12 @@ void register_analyse(CLI::App& app) {
                 "accept records written by different program versions (refused by default)");
   cmd->add_option("--slope-fit", a->slope_fit,
                   "how q is fitted: likelihood (counts per monomer count, default) or bins (least squares of ln F)");
+  cmd->add_option("--bootstrap", a->bootstrap,
+                  "bootstrap replicates per point for the intervals (orientations redrawn at each b; 0 = none)")
+      ->transform(integer_in(0, 100000));
+  cmd->add_option("--interval", a->interval_level, "central share of the replicates each interval holds")
+      ->check(real_in(0.01, 0.999));
+  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(0, 1000000000000));
   cmd->add_flag("--exclude-misses", a->exclude_misses,
                 "drop collisions that missed (classification \"miss\") and renormalise the weights over the hits "
                 "(default: a miss counts as two unchanged aggregates)");

@@ -10,7 +10,9 @@
 #include <fmt/format.h>
 
 #include "sand/core/error.hpp"
+#include "sand/core/rng.hpp"
 #include "sand/recipe/table.hpp"
+#include "sand/study/study.hpp"
 
 namespace sand::study {
 namespace {
@@ -260,6 +262,74 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
   return f;
 }
 
+double fit_quantity(const Fit& f, std::string_view q) {
+  if (q == "q") return f.q;
+  if (q == "M_r") return f.M_r;
+  if (q == "M_G") return f.M_G;
+  if (q == "sigma_G") return f.sigma_G;
+  if (q == "phi_ratio") return f.phi_ratio;
+  if (q == "ejected_mass") return f.ejected_mass;
+  if (q == "largest_fraction") return f.largest_fraction;
+  throw Error(fmt::format("no quantity '{}'", q));
+}
+
+namespace {
+
+/// The share-`level` central interval of each quantity over bootstrap replicates of one
+/// b-averaged point: `strata` holds, per impact parameter, the collisions run there and its
+/// weight; a replicate redraws each stratum's collisions with replacement (misses handled as
+/// in the estimate) and refits. Percentile interval, the replicates' NaNs (an undefined
+/// phi_ratio) left out.
+void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<const Collision*>>>& strata,
+                     const FitOptions& o, std::uint64_t seed) {
+  Rng rng(seed);
+  std::map<std::string, std::vector<double>> draws;
+  p.interval_complete = true;
+  for (const auto& [w, list] : strata) p.interval_complete = p.interval_complete && list.size() > 1;
+  std::vector<const Collision*> cs;
+  std::vector<double> ws;
+  for (int r = 0; r < o.bootstrap; ++r) {
+    cs.clear();
+    ws.clear();
+    for (const auto& [w, list] : strata) {
+      // n - 1 draws from the n orientations of a stratum (McCarthy & Snowden 1985): the spread
+      // of a stratified mean then matches its unbiased variance estimate, where n draws would
+      // shrink it by (n - 1)/n, a factor 2 for two orientations. One orientation: kept, no spread.
+      const std::size_t n = list.size();
+      const std::size_t draws = n > 1 ? n - 1 : 1;
+      for (std::size_t i = 0; i < draws; ++i) {
+        const Collision* c = n > 1 ? list[rng.below(n)] : list.front();
+        if (o.exclude_misses && c->miss) continue;
+        cs.push_back(c);
+        ws.push_back(w / static_cast<double>(draws));
+      }
+    }
+    if (cs.empty()) continue;
+    const double wsum = std::accumulate(ws.begin(), ws.end(), 0.0);
+    for (double& x : ws) x /= wsum;
+    const Fit f = fit_weighted(cs, ws, o);
+    for (const char* q : kIntervalQuantities) {
+      const double v = fit_quantity(f, q);
+      if (std::isfinite(v)) draws[q].push_back(v);
+    }
+  }
+  p.bootstrap_replicates = o.bootstrap;
+  const double tail = 0.5 * (1.0 - o.interval_level);
+  for (auto& [q, v] : draws) {
+    std::sort(v.begin(), v.end());
+    // Linear interpolation between order statistics (the "type 7" quantile).
+    auto quantile = [&](double u) {
+      const double h = u * static_cast<double>(v.size() - 1);
+      const auto lo = static_cast<std::size_t>(std::floor(h));
+      const std::size_t hi = std::min(v.size() - 1, lo + 1);
+      return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+    };
+    p.interval[q] = {quantile(tail), quantile(1.0 - tail)};
+  }
+}
+
+}  // namespace
+
 std::vector<Collision> select_compatible(std::vector<Collision> cs, const FitOptions& o) {
   auto values = [&](auto get) {
     std::set<std::string> v;
@@ -308,6 +378,12 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
   }
   cs = select_compatible(std::move(cs), o);
   a.records = cs.size();
+  if (!cs.empty()) a.model = cs.front().model, a.material = cs.front().material;
+  {
+    std::set<std::string> v;
+    for (const auto& c : cs) v.insert(c.version);
+    a.versions.assign(v.begin(), v.end());
+  }
   // Column axis of a class (at a mass ratio): the nominal phi, else the mean measured phi_ini.
   std::map<std::string, std::pair<double, int>> phi_sum;
   auto class_key = [](const Collision& c) { return c.class_name + "|" + key_num(c.mass_ratio); };
@@ -340,8 +416,10 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
     base.b_values = bvals;
     const std::vector<double> wb = b_weights(bvals, o.b_scheme);
     std::vector<double> ws;
+    std::vector<std::pair<double, std::vector<const Collision*>>> strata;  // (w_b, collisions at b)
     std::size_t k = 0;
     for (const auto& [b, list] : by_b) {
+      strata.emplace_back(wb[k], list);
       std::vector<const Collision*> used;
       for (const auto* c : list)
         if (!(o.exclude_misses && c->miss)) used.push_back(c);
@@ -369,6 +447,11 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
     const double wsum = std::accumulate(ws.begin(), ws.end(), 0.0);
     for (double& w : ws) w /= wsum;  // 1 unless misses were dropped
     base.fit = fit_weighted(all, ws, o);
+    if (o.bootstrap > 0) {
+      // The seed of a point depends on its key only, so adding a point leaves the others' draws.
+      const std::string id = fmt::format("{}|{}|{}", cls, key_num(ratio), key_num(v));
+      bootstrap_point(base, strata, o, Rng::mix(o.bootstrap_seed, fnv1a64(id)));
+    }
     a.averaged.push_back(std::move(base));
   }
   return a;
@@ -403,7 +486,71 @@ nlohmann::json point_json(const Point& p) {
                       {"largest_fraction", fin(f.largest_fraction)},
                       {"F_m_over_m0", f.bin_x},
                       {"F", f.F}};
+  if (p.bootstrap_replicates > 0) {
+    nlohmann::json iv = nlohmann::json::object();
+    for (const auto& [q, b] : p.interval) iv[q] = {b.lo, b.hi};
+    j["interval"] = iv;
+    j["interval_complete"] = p.interval_complete;
+    j["bootstrap_replicates"] = p.bootstrap_replicates;
+  }
   return j;
+}
+
+nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::vector<std::string>& results,
+                             const std::string& study, const nlohmann::json& program) {
+  nlohmann::json j = {{"program", program},
+                      {"inputs",
+                       {{"results", results},
+                        {"study", study},
+                        {"bins_per_decade", o.bins_per_decade},
+                        {"min_bins", o.min_bins},
+                        {"split", o.split},
+                        {"b_weights", o.b_scheme == BWeights::midpoint ? "midpoint" : "trapezoid"},
+                        {"exclude_misses", o.exclude_misses},
+                        {"model", o.model},
+                        {"slope_fit", o.slope_fit == SlopeFit::likelihood ? "likelihood" : "bins"},
+                        {"allow_mixed_versions", o.allow_mixed_versions},
+                        {"bootstrap", o.bootstrap},
+                        {"interval_level", o.interval_level},
+                        {"bootstrap_seed", o.bootstrap_seed}}},
+                      {"model", a.model},
+                      {"material", a.material},
+                      {"record_versions", a.versions},
+                      {"collisions", a.records},
+                      {"duplicates", a.duplicates}};
+  j["points"] = nlohmann::json::array();
+  for (const auto& p : a.averaged) j["points"].push_back(point_json(p));
+  j["per_b"] = nlohmann::json::array();
+  for (const auto& p : a.per_b) j["per_b"].push_back(point_json(p));
+  return j;
+}
+
+nlohmann::json table_provenance(const nlohmann::json& j) {
+  const nlohmann::json in = j.value("inputs", nlohmann::json::object());
+  auto joined = [](const nlohmann::json& list, bool file_names) {
+    std::string out;
+    for (const auto& x : list) {
+      std::string v = x.is_string() ? x.get<std::string>() : x.dump();
+      if (file_names) v = fs::path(v).filename().string();
+      out += (out.empty() ? "" : file_names ? " " : ", ") + v;
+    }
+    return out;
+  };
+  return {{"program", j.value("program", nlohmann::json::object())},
+          {"study", in.value("study", std::string())},
+          {"model", j.value("model", std::string())},
+          {"material", j.value("material", std::string())},
+          {"records_written_by", joined(j.value("record_versions", nlohmann::json::array()), false)},
+          {"results", joined(in.value("results", nlohmann::json::array()), true)},
+          {"collisions", std::to_string(j.value("collisions", 0))},
+          {"seeds", "per collision in the results (task.seed, from the study's seed)"},
+          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses {}",
+                              in.value("split", 0.25), in.value("bins_per_decade", 5), in.value("min_bins", 3),
+                              in.value("slope_fit", std::string()), in.value("b_weights", std::string()),
+                              in.value("exclude_misses", false) ? "excluded" : "included")},
+          {"interval_level", in.value("interval_level", 0.68)},
+          {"bootstrap", fmt::format("{} replicates, seed {}", in.value("bootstrap", 0),
+                                    in.value("bootstrap_seed", std::uint64_t{0}))}};
 }
 
 namespace {
@@ -423,15 +570,6 @@ constexpr QuantityDef kQuantities[] = {
     {"ejected_mass", "E_over_Nmu_Ebr", "(total mass - largest fragment) / projectile mass"},
 };
 
-double quantity_of(const Fit& f, std::string_view q) {
-  if (q == "q") return f.q;
-  if (q == "M_r") return f.M_r;
-  if (q == "M_G") return f.M_G;
-  if (q == "sigma_G") return f.sigma_G;
-  if (q == "phi_ratio") return f.phi_ratio;
-  return f.ejected_mass;
-}
-
 double axis_of(const Fit& f, std::string_view axis) {
   if (axis == "E_over_N_Ebr") return f.e_over_n_ebr;
   if (axis == "E_over_N_Eroll") return f.e_over_n_eroll;
@@ -440,7 +578,18 @@ double axis_of(const Fit& f, std::string_view axis) {
 
 /// Builds the table of one quantity over (velocity rows, class columns) from points of one
 /// mass ratio (and one b). Rows with a missing or non-finite cell are dropped (reported).
-std::optional<recipe::Table> build_table(const std::vector<const Point*>& pts, const QuantityDef& qd, std::string& note) {
+/// Which number of a point a table holds: the estimate or an end of its bootstrap interval.
+enum class CellValue { estimate, lower, upper };
+
+double cell_value(const Point& p, std::string_view q, CellValue which) {
+  if (which == CellValue::estimate) return fit_quantity(p.fit, q);
+  const auto it = p.interval.find(std::string(q));
+  if (it == p.interval.end()) return NAN;
+  return which == CellValue::lower ? it->second.lo : it->second.hi;
+}
+
+std::optional<recipe::Table> build_table(const std::vector<const Point*>& pts, const QuantityDef& qd, std::string& note,
+                                         CellValue which = CellValue::estimate) {
   std::map<double, std::string> cols;  // phi -> class
   std::set<double> vels;
   std::map<std::pair<double, std::string>, const Point*> cell;
@@ -471,7 +620,7 @@ std::optional<recipe::Table> build_table(const std::vector<const Point*>& pts, c
         ok = false;
         break;
       }
-      const double val = quantity_of(it->second->fit, qd.name);
+      const double val = cell_value(*it->second, qd.name, which);
       if (!std::isfinite(val)) {
         ok = false;
         break;
@@ -500,6 +649,7 @@ std::optional<recipe::Table> build_table(const std::vector<const Point*>& pts, c
 
 std::vector<std::string> write_tables(const Analysis& a, const std::string& dir, const nlohmann::json& prov) {
   std::vector<std::string> written;
+  const double interval_level = prov.value("interval_level", 0.68);
   fs::create_directories(dir);
   std::map<double, std::vector<const Point*>> by_ratio;
   std::map<std::pair<double, double>, std::vector<const Point*>> by_ratio_b;
@@ -517,6 +667,9 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
     t.set_meta("impact_parameter", bdesc);
     t.set_meta("source", "sand analyse of study '" + study + "'");
     t.set_meta("program", program);
+    // The rest of the provenance (model, material, results files, seeds, fit options) as given.
+    for (const auto& [key, value] : prov.items())
+      if (key != "program" && key != "study") t.set_meta(key, value.is_string() ? value.get<std::string>() : value.dump());
     fs::create_directories(fs::path(path).parent_path());
     recipe::write_table(path, t);
     written.push_back(path);
@@ -530,11 +683,31 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
       if (!t) continue;
       emit(*t, fmt::format("{}/{}.csv", rdir, qd.name), branch, r, "averaged (seed eq. b-average)");
       const std::string q = qd.name;
-      if (r == 1.0 && q != "ejected_mass")
-        emit(*t, fmt::format("{}/global_{}.csv", dir, q), "global", r, "averaged (seed eq. b-average)");
-      if (r == local_ratio && (q == "ejected_mass" || q == "phi_ratio")) {
-        // The seed's local phi table uses E/(N E_roll) with N the total: as our phi_ratio table.
-        emit(*t, fmt::format("{}/local_{}.csv", dir, q), "local", r, "averaged (seed eq. b-average)");
+      std::string name;
+      if (r == 1.0 && q != "ejected_mass") name = "global_" + q;
+      // The seed's local phi table uses E/(N E_roll) with N the total: as our phi_ratio table.
+      if (r == local_ratio && (q == "ejected_mass" || q == "phi_ratio")) name = "local_" + q;
+      if (name.empty()) continue;
+      emit(*t, fmt::format("{}/{}.csv", dir, name), name.substr(0, name.find('_')), r, "averaged (seed eq. b-average)");
+      // The interval's ends, as tables of the same shape (rows where an end is undefined are dropped).
+      std::size_t complete = 0, cells = 0;
+      int replicates = 0;
+      for (const auto* p : pts) {
+        cells += 1;
+        complete += p->interval_complete ? 1 : 0;
+        replicates = std::max(replicates, p->bootstrap_replicates);
+      }
+      if (replicates == 0) continue;
+      for (const auto& [which, end] : {std::pair{CellValue::lower, "lo"}, std::pair{CellValue::upper, "hi"}}) {
+        std::string end_note;
+        auto te = build_table(pts, qd, end_note, which);
+        if (!te) continue;
+        te->set_meta("interval", fmt::format("{} end of the bootstrap interval holding {:g}% of {} replicates (stratified by b); "
+                                             "{} of {} points have more than one orientation at every b",
+                                             end == std::string_view("lo") ? "lower" : "upper", 100 * interval_level,
+                                             replicates, complete, cells));
+        emit(*te, fmt::format("{}/interval/{}_{}.csv", dir, name, end), name.substr(0, name.find('_')), r,
+             "averaged (seed eq. b-average)");
       }
     }
   }
@@ -574,7 +747,7 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
         std::vector<double> row;
         for (double r : ratios) {
           auto it = cell.find({v, r});
-          const double val = it == cell.end() ? NAN : quantity_of(it->second->fit, qd.name);
+          const double val = it == cell.end() ? NAN : fit_quantity(it->second->fit, qd.name);
           if (!std::isfinite(val)) break;
           row.push_back(val);
         }
@@ -610,51 +783,95 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
 std::string compare_tables(const std::string& dir, const std::string& reference, nlohmann::json& json) {
   static const char* kNames[] = {"global_q",         "global_M_r",         "global_M_G",     "global_sigma_G",
                                  "global_phi_ratio", "local_ejected_mass", "local_phi_ratio"};
-  std::string out;
+  std::string out, summary;
   json = nlohmann::json::array();
+  // Nearest row by energy within 5 %, nearest column by phi within 0.02.
+  auto row_of = [](const recipe::Table& t, double x) {
+    std::optional<std::size_t> oi;
+    for (std::size_t k = 0; k < t.n_rows(); ++k)
+      if (std::abs(std::log(t.rows.values[k] / x)) < 0.05) oi = k;
+    return oi;
+  };
+  auto col_of = [](const recipe::Table& t, double phi) {
+    std::optional<std::size_t> oj;
+    for (std::size_t k = 0; k < t.n_cols(); ++k)
+      if (std::abs(t.cols.values[k] - phi) < 0.02 &&
+          (!oj || std::abs(t.cols.values[k] - phi) < std::abs(t.cols.values[*oj] - phi)))
+        oj = k;
+    return oj;
+  };
+  auto value_at = [&](const std::optional<recipe::Table>& t, double x, double phi) -> std::optional<double> {
+    if (!t) return std::nullopt;
+    const auto i = row_of(*t, x);
+    const auto j = col_of(*t, phi);
+    if (!i || !j) return std::nullopt;
+    return t->at(*i, *j);
+  };
   for (const char* name : kNames) {
     const std::string ours_path = fmt::format("{}/{}.csv", dir, name);
     const std::string ref_path = fmt::format("{}/{}.csv", reference, name);
     if (!fs::exists(ours_path) || !fs::exists(ref_path)) continue;
     const recipe::Table ours = recipe::read_table(ours_path);
     const recipe::Table ref = recipe::read_table(ref_path);
-    out += fmt::format("\n## {}: {} over {} (rows) and phi_ini (columns); cells: seed / sand (sand - seed)\n\n", name,
-                       ref.quantity, ref.rows.name);
+    std::optional<recipe::Table> lo_t, hi_t;
+    const std::string lo_path = fmt::format("{}/interval/{}_lo.csv", dir, name);
+    const std::string hi_path = fmt::format("{}/interval/{}_hi.csv", dir, name);
+    if (fs::exists(lo_path) && fs::exists(hi_path)) lo_t = recipe::read_table(lo_path), hi_t = recipe::read_table(hi_path);
+    // Mass ratios span decades: their differences are taken in log10.
+    const bool in_log = std::string_view(name) == "global_M_r" || std::string_view(name) == "local_ejected_mass";
+    out += fmt::format("\n## {}: {} over {} (rows) and phi_ini (columns); cells: seed / sand{} (sand - seed{})\n\n", name,
+                       ref.quantity, ref.rows.name, lo_t ? " [interval]" : "", in_log ? ", in log10" : "");
     out += fmt::format("| {} |", ref.rows.name);
     for (double phi : ref.cols.values) out += fmt::format(" {:.3g} |", phi);
     out += "\n|---|";
     for (std::size_t j = 0; j < ref.n_cols(); ++j) out += "---|";
     out += "\n";
+    std::size_t compared = 0, with_interval = 0, inside = 0;
+    double sq = 0;
     for (std::size_t i = 0; i < ref.n_rows(); ++i) {
       const double x = ref.rows.values[i];
-      std::optional<std::size_t> oi;
-      for (std::size_t k = 0; k < ours.n_rows(); ++k)
-        if (std::abs(std::log(ours.rows.values[k] / x)) < 0.05) oi = k;
       out += fmt::format("| {:.3g} |", x);
       for (std::size_t j = 0; j < ref.n_cols(); ++j) {
         const double phi = ref.cols.values[j];
-        std::optional<std::size_t> oj;
-        for (std::size_t k = 0; k < ours.n_cols(); ++k)
-          if (std::abs(ours.cols.values[k] - phi) < 0.02 &&
-              (!oj || std::abs(ours.cols.values[k] - phi) < std::abs(ours.cols.values[*oj] - phi)))
-            oj = k;
         const double seed_v = ref.at(i, j);
         nlohmann::json cellj = {{"table", name}, {"energy", x}, {"phi_ini", phi}, {"seed", seed_v}};
-        if (oi && oj) {
-          const double v = ours.at(*oi, *oj);
-          cellj["sand"] = v;
-          out += fmt::format(" {:.3g} / {:.3g} ({:+.2g}) |", seed_v, v, v - seed_v);
-        } else {
+        const auto v = value_at(ours, x, phi);
+        if (!v) {
           cellj["sand"] = nullptr;
           out += fmt::format(" {:.3g} / - |", seed_v);
+          json.push_back(cellj);
+          continue;
         }
+        cellj["sand"] = *v;
+        double diff = *v - seed_v;
+        if (in_log) diff = (*v > 0 && seed_v > 0) ? std::log10(*v / seed_v) : NAN;
+        if (std::isfinite(diff)) ++compared, sq += diff * diff;
+        cellj["difference"] = std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json(nullptr);
+        std::string iv;
+        const auto lo = value_at(lo_t, x, phi), hi = value_at(hi_t, x, phi);
+        if (lo && hi) {
+          ++with_interval;
+          const bool in = *lo <= seed_v && seed_v <= *hi;
+          inside += in ? 1 : 0;
+          cellj["interval"] = {*lo, *hi};
+          cellj["seed_inside"] = in;
+          iv = fmt::format(" [{:.3g}, {:.3g}]{}", *lo, *hi, in ? "" : " *");
+        }
+        out += fmt::format(" {:.3g} / {:.3g}{} ({:+.2g}) |", seed_v, *v, iv, diff);
         json.push_back(cellj);
       }
       out += "\n";
     }
+    const double rms = compared ? std::sqrt(sq / static_cast<double>(compared)) : NAN;
+    out += fmt::format("\n{} of {} seed cells compared; RMS difference {:.3g}{}", compared, ref.n_rows() * ref.n_cols(), rms,
+                       in_log ? " (log10)" : "");
+    if (lo_t) out += fmt::format("; the seed's value lies inside our interval in {} of {} cells (* marks the others)", inside, with_interval);
+    out += "\n";
+    summary += fmt::format("| {} | {} / {} | {:.3g}{} | {} |\n", name, compared, ref.n_rows() * ref.n_cols(), rms,
+                           in_log ? " (log10)" : "", lo_t ? fmt::format("{} of {}", inside, with_interval) : std::string("-"));
   }
-  if (out.empty()) out = "no table of the same name in both directories\n";
-  return out;
+  if (out.empty()) return "no table of the same name in both directories\n";
+  return "\n| table | cells compared | RMS (sand - seed) | seed inside our interval |\n|---|---|---|---|\n" + summary + out;
 }
 
 }  // namespace sand::study

@@ -29,9 +29,11 @@
 /// If no fragment exceeds a quarter of the total mass the largest fragment of each collision is
 /// taken as the Gaussian component, so that M_G and M_r stay defined (the seed's tables always
 /// carry one). All masses are in units of the monomer mass m0 unless "/ total mass".
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -96,6 +98,13 @@ struct FitOptions {
   std::string model;
   /// Accept records written by different program versions (default: refused).
   bool allow_mixed_versions = false;
+  /// Bootstrap replicates per b-averaged point (0 = no intervals). Each replicate redraws, at
+  /// every impact parameter with n > 1 orientations, n - 1 of them with replacement (stratified
+  /// by b, so the b weights stay as they are; n - 1 makes the spread unbiased for small n), and
+  /// refits.
+  int bootstrap = 0;
+  double interval_level = 0.68;           // central share of the replicates the interval holds
+  std::uint64_t bootstrap_seed = 2009;    // replicates are reproducible for a seed
 };
 
 /// Checks that a set of collisions may be averaged together and keeps those of the requested
@@ -141,18 +150,48 @@ struct Point {
   std::size_t misses = 0;        // collisions that missed (dropped if exclude_misses)
   std::size_t unsettled = 0;     // collisions that stopped at a time limit
   Fit fit;
+  /// Bootstrap interval per quantity (names as in the tables: q, M_r, M_G, sigma_G, phi_ratio,
+  /// ejected_mass, largest_fraction); empty without --bootstrap. An impact parameter run with a
+  /// single orientation contributes no spread, so `interval_complete` is false when any b has
+  /// one orientation: the interval then holds only the spread of the other b values.
+  struct Bounds {
+    double lo = 0, hi = 0;
+  };
+  std::map<std::string, Bounds> interval;
+  bool interval_complete = false;
+  int bootstrap_replicates = 0;
 };
+
+/// The quantities a point carries an interval for, in table order.
+inline constexpr const char* kIntervalQuantities[] = {"q",         "M_r",          "M_G",           "sigma_G",
+                                                      "phi_ratio", "ejected_mass", "largest_fraction"};
+
+/// The value of a named quantity of a fit (names as in kIntervalQuantities); throws on others.
+[[nodiscard]] double fit_quantity(const Fit& f, std::string_view name);
 
 struct Analysis {
   std::vector<Point> averaged;  // b-averaged points
   std::vector<Point> per_b;     // per impact parameter (orientation average only)
   std::size_t records = 0, duplicates = 0;
+  std::string model, material;        // of the records analysed (select_compatible: one each)
+  std::vector<std::string> versions;  // program versions that wrote them
 };
 
 /// Groups the records by (class, mass ratio, velocity), averages and fits.
 [[nodiscard]] Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& options);
 
 [[nodiscard]] nlohmann::json point_json(const Point& p);
+
+/// The whole analysis as `sand analyse --json` prints it (and the Python module returns it):
+/// program, inputs (the results files, the study and every fit option), model, material, the
+/// versions that wrote the records, collisions, duplicates, points, per_b.
+[[nodiscard]] nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::vector<std::string>& results,
+                                           const std::string& study, const nlohmann::json& program);
+
+/// The provenance each written table carries (program, study, model, material, the versions that
+/// wrote the records, results files, collisions, seeds, fit options, bootstrap), from an
+/// analysis_json().
+[[nodiscard]] nlohmann::json table_provenance(const nlohmann::json& analysis);
 
 /// Writes recipe tables ("sand-recipe-table 1", via sand::recipe::write_table) to dir:
 /// ratio_<r>/<quantity>.csv for every mass ratio, ratio_<r>/b_<b>/<quantity>.csv per impact

@@ -145,7 +145,18 @@ void write_points(hid_t file, const std::string& group, const nlohmann::json& po
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [key, first] : points.front().items()) {
     const std::string u = units_of(key);
-    if (first.is_array()) {
+    if (first.is_object()) {
+      // The bootstrap interval, {quantity: [lo, hi]}: one (n, 2) dataset per quantity in key/.
+      for (const auto& [sub, unused] : first.items()) {
+        std::vector<double> x(2 * n, nan);
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto it = points[i].at(key).find(sub);
+          if (it == points[i].at(key).end()) continue;
+          for (std::size_t k = 0; k < 2; ++k) x[2 * i + k] = (*it)[k].is_number() ? (*it)[k].get<double>() : nan;
+        }
+        doubles(g, key + "/" + sub, x, {n, 2}, units_of(sub));
+      }
+    } else if (first.is_array()) {
       std::size_t width = 0;
       for (const auto& p : points) width = std::max(width, p.at(key).size());
       std::vector<double> x(n * width, nan);
@@ -211,7 +222,7 @@ void write_analysis_hdf5(const std::string& path, const nlohmann::json& j, const
       fs::remove_all(p, e);
     }
   } cleanup{tmp};
-  const auto files = write_tables(a, tmp.string(), {{"program", program_info()}, {"study", study}});
+  const auto files = write_tables(a, tmp.string(), table_provenance(j));
   Handle tables(H5Gcreate2(file, "tables", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group tables");
   for (const auto& f : files) {
     const recipe::Table t = recipe::read_table(f);
