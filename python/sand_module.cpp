@@ -330,7 +330,7 @@ py::dict sweep_py(const std::string& study_path, const std::string& out, int job
 
 // The same JSON as `sand analyse --json` (src/sand/cli/cmd_analyse.cpp).
 py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& model, int bins_per_decade, int min_bins,
-                    double split, const std::string& b_weights, bool exclude_misses, const std::string& slope_fit,
+                    double split, const std::string& b_weights, const std::string& misses, const std::string& slope_fit,
                     bool allow_mixed_versions, const std::string& hdf5, int bootstrap, double interval_level,
                     std::uint64_t bootstrap_seed) {
   if (inputs.empty()) throw py::value_error("results: give at least one results file");
@@ -342,7 +342,14 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.bins_per_decade = bins_per_decade;
   o.min_bins = min_bins;
   o.split = split;
-  o.exclude_misses = exclude_misses;
+  if (misses == "exclude-local")
+    o.misses = sand::study::FitOptions::Misses::exclude_local;
+  else if (misses == "include")
+    o.misses = sand::study::FitOptions::Misses::include;
+  else if (misses == "exclude")
+    o.misses = sand::study::FitOptions::Misses::exclude;
+  else
+    throw py::value_error("misses: expected 'include', 'exclude' or 'exclude-local', got '" + misses + "'");
   o.model = model;
   o.allow_mixed_versions = allow_mixed_versions;
   if (bootstrap < 0 || bootstrap > 100000) throw py::value_error(fmt::format("bootstrap must be in [0, 100000], got {}", bootstrap));
@@ -535,7 +542,7 @@ naming the first invalid input.)");
   m.def("sweep", &sweep_py, py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("fake"), py::arg("interval"),
         py::arg("errors"));
   m.def("analyse", &analyse_py, py::arg("results"), py::arg("model"), py::arg("bins_per_decade"), py::arg("min_bins"),
-        py::arg("split"), py::arg("b_weights"), py::arg("exclude_misses"), py::arg("slope_fit"),
+        py::arg("split"), py::arg("b_weights"), py::arg("misses"), py::arg("slope_fit"),
         py::arg("allow_mixed_versions"), py::arg("hdf5"), py::arg("bootstrap"), py::arg("interval"),
         py::arg("bootstrap_seed"));
   m.def("have_hdf5", &sand::study::have_hdf5, "whether this build writes HDF5 (analyse(..., hdf5=FILE))");

@@ -279,7 +279,7 @@ _POINT_ARRAYS = ("F_m_over_m0", "F", "b_values")
 
 def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_weights="midpoint",
             exclude_misses=False, slope_fit="likelihood", allow_mixed_versions=False, hdf5=None,
-            bootstrap=200, interval=0.68, bootstrap_seed=2009):
+            bootstrap=200, interval=0.68, bootstrap_seed=2009, misses="include"):
     """Impact-parameter averages, F(m), the seed's fits (`sand analyse RESULTS.jsonl --json`).
 
     results          a results file (JSON lines) or a list of them (merged without duplicates)
@@ -289,7 +289,9 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     min_bins         occupied small-fragment bins needed to fit q (else q = 0)
     split            power-law component: fragments up to this fraction of the total mass
     b_weights        'midpoint' (rings between samples) or 'trapezoid'
-    exclude_misses   drop collisions that missed and renormalise the weights over the hits
+    misses           collisions that missed: 'include' (two unchanged aggregates, default),
+                     'exclude' (dropped, weights renormalised) or 'exclude-local' (mass ratio < 0.1)
+    exclude_misses   the same as misses='exclude'
     slope_fit        'likelihood' (counts per monomer count, default) or 'bins'
     allow_mixed_versions  accept records written by different program versions
     hdf5             also write the analysis to this HDF5 file (`sand analyse --hdf5 FILE`:
@@ -311,7 +313,7 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     if model:
         parse_contact_model(model)
     j = _sand.analyse(files, model or "", _count(bins_per_decade, "bins_per_decade", 1), _count(min_bins, "min_bins", 2),
-                      quantity(split, "dimensionless", "split"), b_weights, bool(exclude_misses), slope_fit,
+                      quantity(split, "dimensionless", "split"), b_weights, "exclude" if exclude_misses else misses, slope_fit,
                       bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5),
                       _count(bootstrap, "bootstrap", 0), quantity(interval, "dimensionless", "interval"),
                       _count(bootstrap_seed, "bootstrap_seed", 0))

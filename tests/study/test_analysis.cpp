@@ -223,7 +223,7 @@ TEST(Analyse, MissesCountAsUnchangedOrAreExcluded) {
   ASSERT_EQ(inc.averaged.size(), 1u);
   EXPECT_EQ(inc.averaged[0].misses, 1u);
   EXPECT_NEAR(inc.averaged[0].fit.largest_fraction, w0 * 1.0 + w1 * (0.5 * 0.5 + 0.5 * 0.6), 1e-14);
-  o.exclude_misses = true;
+  o.misses = FitOptions::Misses::exclude;
   const Analysis exc = analyse(rs, o);
   EXPECT_NEAR(exc.averaged[0].fit.largest_fraction, (w0 * 1.0 + w1 / 2 * 0.6) / (w0 + w1 / 2), 1e-14);
   EXPECT_EQ(exc.per_b[1].fit.collisions, 1u);
@@ -454,4 +454,36 @@ TEST(Bootstrap, ComparisonCountsTheSeedCellsInsideOurIntervals) {
   for (const auto& c : cells) outside += c.value("seed_inside", true) ? 0 : 1;
   EXPECT_EQ(outside, 1);
   std::filesystem::remove_all(base);
+}
+
+// The local branch (mass ratio < 0.1): phi_ratio is the target's own change (a monomer's phi of
+// 1 does not count); misses are kept by default and dropped with exclude-local.
+TEST(Analyse, TheLocalBranchMeasuresTheTargetsPhiAndCanDropMisses) {
+  auto local = [](const std::string& id, int orient, std::vector<std::pair<int, double>> frags, bool miss) {
+    json r = record(id, 0.0, orient, std::move(frags));
+    r["task"]["mass_ratio"] = 0.001;
+    r["N1"] = 1;
+    r["N2"] = 1000;
+    r["projectile_phi_sigma"] = 1.0;
+    r["target_phi_sigma"] = 0.1;
+    if (miss) r["classification"] = "miss";
+    return r;
+  };
+  // Orientation 0 sticks (the target's phi unchanged), orientation 1 missed.
+  const std::vector<json> rs = {local("s", 0, {{1001, 0.1}}, false), local("m", 1, {{1000, 0.1}, {1, 1.0}}, true)};
+  const Analysis inc = analyse(rs, FitOptions{});
+  ASSERT_EQ(inc.averaged.size(), 1u);
+  EXPECT_EQ(inc.averaged[0].misses, 1u);
+  EXPECT_EQ(inc.averaged[0].fit.collisions, 2u);
+  EXPECT_NEAR(inc.averaged[0].fit.ejected_mass, 0.5, 1e-14);  // the passing monomer counts as ejected
+  EXPECT_NEAR(inc.averaged[0].fit.phi_ratio, 1.0, 1e-14);     // not 0.1 / ((1000*0.1 + 1)/1001)
+  FitOptions drop;
+  drop.misses = FitOptions::Misses::exclude_local;
+  const Analysis exc = analyse(rs, drop);
+  EXPECT_EQ(exc.averaged[0].fit.collisions, 1u);
+  EXPECT_NEAR(exc.averaged[0].fit.ejected_mass, 0.0, 1e-14);
+  // exclude-local leaves the global branch's misses in.
+  json g1 = record("g1", 0.0, 0, {{100, 0.2}}), g2 = record("g2", 0.0, 1, {{50, 0.2}, {50, 0.2}});
+  g2["classification"] = "miss";
+  EXPECT_EQ(analyse({g1, g2}, drop).averaged[0].fit.collisions, 2u);
 }

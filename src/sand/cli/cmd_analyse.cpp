@@ -33,6 +33,7 @@ struct AnalyseArgs {
   std::string out_dir, compare, b_scheme = "midpoint";
   int bins_per_decade = 5, min_bins = 3;
   bool exclude_misses = false;
+  std::string misses = "include";
   std::string model;               // "" = the results must hold one contact model
   bool allow_mixed_versions = false;
   std::string slope_fit = "likelihood";
@@ -111,7 +112,15 @@ void run(const AnalyseArgs& a) {
   o.bins_per_decade = a.bins_per_decade;
   o.min_bins = a.min_bins;
   o.split = a.split;
-  o.exclude_misses = a.exclude_misses;
+  if (a.misses == "exclude-local")
+    o.misses = study::FitOptions::Misses::exclude_local;
+  else if (a.misses == "include")
+    o.misses = study::FitOptions::Misses::include;
+  else if (a.misses == "exclude")
+    o.misses = study::FitOptions::Misses::exclude;
+  else
+    throw Error(fmt::format("--misses: expected include, exclude or exclude-local, got '{}'", a.misses));
+  if (a.exclude_misses) o.misses = study::FitOptions::Misses::exclude;
   o.model = a.model;
   o.allow_mixed_versions = a.allow_mixed_versions;
   o.bootstrap = a.bootstrap;
@@ -211,9 +220,10 @@ void register_analyse(CLI::App& app) {
   cmd->add_option("--interval", a->interval_level, "central share of the replicates each interval holds")
       ->check(real_in(0.01, 0.999));
   cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(0, 1000000000000));
-  cmd->add_flag("--exclude-misses", a->exclude_misses,
-                "drop collisions that missed (classification \"miss\") and renormalise the weights over the hits "
-                "(default: a miss counts as two unchanged aggregates)");
+  cmd->add_option("--misses", a->misses,
+                  "collisions that missed: include (default: two unchanged aggregates), exclude (dropped, the "
+                  "weights renormalised over the hits) or exclude-local (dropped where the mass ratio is < 0.1)");
+  cmd->add_flag("--exclude-misses", a->exclude_misses, "the same as --misses exclude");
   cmd->callback([a] { run(*a); });
 }
 

@@ -84,6 +84,8 @@ Collision collision_from_record(const nlohmann::json& r) {
   if (!std::isfinite(c.velocity)) throw Error(fmt::format("results record {}: no task.velocity", c.id));
   const double p1 = num_or(r, "projectile_phi_sigma", NAN), p2 = num_or(r, "target_phi_sigma", NAN);
   c.phi_ini = (std::isfinite(p1) && std::isfinite(p2)) ? (c.n1 * p1 + c.n2 * p2) / (c.n1 + c.n2) : NAN;
+  c.phi_reference = std::min(c.n1, c.n2) / std::max(c.n1, c.n2) < FitOptions::kLocalMassRatio ? (c.n1 > c.n2 ? p1 : p2)
+                                                                                               : c.phi_ini;
   const double m0 = num_or(t, "m0", NAN), e_br = num_or(t, "E_br", NAN), e_roll = num_or(t, "E_roll", NAN);
   if (std::isfinite(m0) && std::isfinite(e_br) && std::isfinite(e_roll)) {
     // E = mu v^2 / 2 with mu = m0 N1 N2 / (N1 + N2) (the seed's and the recipe's definition).
@@ -110,6 +112,7 @@ Collision collision_from_record(const nlohmann::json& r) {
   if (!std::isfinite(c.phi_ini)) {  // fall back to the nominal class value
     c.phi_ini = c.phi_label > 0 ? c.phi_label : NAN;
   }
+  if (!std::isfinite(c.phi_reference)) c.phi_reference = c.phi_ini;
   return c;
 }
 
@@ -187,8 +190,8 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
         m_g += mass;
         m_g1 += mass * mu;
         g.emplace_back(mu, mass);
-        if (std::isfinite(fr.phi) && std::isfinite(c.phi_ini) && c.phi_ini > 0) {
-          phi_g += mass * fr.phi / c.phi_ini;
+        if (std::isfinite(fr.phi) && std::isfinite(c.phi_reference) && c.phi_reference > 0) {
+          phi_g += mass * fr.phi / c.phi_reference;
           phi_w += mass;
         }
       } else {
@@ -299,7 +302,7 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
       const std::size_t draws = n > 1 ? n - 1 : 1;
       for (std::size_t i = 0; i < draws; ++i) {
         const Collision* c = n > 1 ? list[rng.below(n)] : list.front();
-        if (o.exclude_misses && c->miss) continue;
+        if (o.drops_misses(p.mass_ratio) && c->miss) continue;
         cs.push_back(c);
         ws.push_back(w / static_cast<double>(draws));
       }
@@ -414,6 +417,7 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
       for (const auto* c : list) base.unsettled += c->settled ? 0 : 1;
     }
     base.b_values = bvals;
+    const bool drop_misses = o.drops_misses(ratio);
     const std::vector<double> wb = b_weights(bvals, o.b_scheme);
     std::vector<double> ws;
     std::vector<std::pair<double, std::vector<const Collision*>>> strata;  // (w_b, collisions at b)
@@ -422,10 +426,10 @@ Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o
       strata.emplace_back(wb[k], list);
       std::vector<const Collision*> used;
       for (const auto* c : list)
-        if (!(o.exclude_misses && c->miss)) used.push_back(c);
+        if (!(drop_misses && c->miss)) used.push_back(c);
       const std::size_t n_all = list.size();
       ++k;
-      if (used.empty()) continue;  // every orientation missed: no weight (exclude_misses)
+      if (used.empty()) continue;  // every orientation missed: no weight (misses dropped)
       std::vector<double> w1(used.size(), 1.0 / static_cast<double>(used.size()));
       Point pb = base;
       pb.b_frac = b;
@@ -506,7 +510,9 @@ nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::
                         {"min_bins", o.min_bins},
                         {"split", o.split},
                         {"b_weights", o.b_scheme == BWeights::midpoint ? "midpoint" : "trapezoid"},
-                        {"exclude_misses", o.exclude_misses},
+                        {"misses", o.misses == FitOptions::Misses::include   ? "include"
+                                   : o.misses == FitOptions::Misses::exclude ? "exclude"
+                                                                             : "exclude-local"},
                         {"model", o.model},
                         {"slope_fit", o.slope_fit == SlopeFit::likelihood ? "likelihood" : "bins"},
                         {"allow_mixed_versions", o.allow_mixed_versions},
@@ -544,10 +550,10 @@ nlohmann::json table_provenance(const nlohmann::json& j) {
           {"results", joined(in.value("results", nlohmann::json::array()), true)},
           {"collisions", std::to_string(j.value("collisions", 0))},
           {"seeds", "per collision in the results (task.seed, from the study's seed)"},
-          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses {}",
+          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses: {}",
                               in.value("split", 0.25), in.value("bins_per_decade", 5), in.value("min_bins", 3),
                               in.value("slope_fit", std::string()), in.value("b_weights", std::string()),
-                              in.value("exclude_misses", false) ? "excluded" : "included")},
+                              in.value("misses", std::string("include")))},
           {"interval_level", in.value("interval_level", 0.68)},
           {"bootstrap", fmt::format("{} replicates, seed {}", in.value("bootstrap", 0),
                                     in.value("bootstrap_seed", std::uint64_t{0}))}};

@@ -62,6 +62,11 @@ struct Collision {
   int orientation = 0;
   double n1 = 0, n2 = 0;     // projectile and target monomers
   double phi_ini = 0;        // (N1 phi1 + N2 phi2) / (N1 + N2)
+  /// What the large fragments' phi is divided by in phi_ratio: phi_ini (seed eq. psig-mw) when
+  /// N_small / N_large >= 0.1; below, the larger aggregate's own phi (the seed's local table is
+  /// "the relative change in the geometrical filling factor for the target particle", and a
+  /// monomer's phi_sigma of 1 would otherwise lower the ratio by ~1 % for nothing).
+  double phi_reference = 0;
   double e_over_n_ebr = 0, e_over_n_eroll = 0, e_over_nmu_ebr = 0;
   bool miss = false;         // classification "miss"
   bool settled = true;       // false: stopped at a time limit (the fragments are the state then)
@@ -89,11 +94,21 @@ struct FitOptions {
   SlopeFit slope_fit = SlopeFit::likelihood;
   double split = 0.25;       // power-law component: m <= split x total mass
   BWeights b_scheme = BWeights::midpoint;
-  /// Misses (classification "miss": the aggregates never touch) count as two unchanged
-  /// aggregates (include, default: the seed's "grazing collisions contribute in the original,
-  /// pre-impact mass bin") or are dropped, the weights renormalised over the hits (exclude:
-  /// the seed's "exclude missed collisions" of the local recipe).
-  bool exclude_misses = false;
+  /// Misses (classification "miss": the aggregates never touch, or a small projectile passes
+  /// through the target's gaps). include (default): a miss counts as two unchanged aggregates
+  /// (the seed: "grazing collisions contribute in the original, pre-impact mass bin"; its local
+  /// table's ~1 projectile mass "ejected" from the loosest target at every energy is the
+  /// passing monomer, docs/reproduction.md). exclude: dropped everywhere, the weights
+  /// renormalised over the hits. exclude_local: dropped in the local branch only (the other
+  /// reading of the seed's "exclude missed collisions").
+  enum class Misses { include, exclude, exclude_local };
+  Misses misses = Misses::include;
+  [[nodiscard]] bool drops_misses(double mass_ratio) const {
+    return misses == Misses::exclude || (misses == Misses::exclude_local && mass_ratio < kLocalMassRatio);
+  }
+  /// Below this mass ratio m_p/m_t a point belongs to the local branch (seed: "monomers onto
+  /// aggregates of 1000 grains" against equal masses).
+  static constexpr double kLocalMassRatio = 0.1;
   /// Records of one contact model only ("" = the results must hold a single model).
   std::string model;
   /// Accept records written by different program versions (default: refused).
@@ -147,7 +162,7 @@ struct Point {
   double b_frac = -1;        // -1: averaged over b
   std::vector<double> b_values;  // the b values present
   std::size_t orientations_min = 0, orientations_max = 0;
-  std::size_t misses = 0;        // collisions that missed (dropped if exclude_misses)
+  std::size_t misses = 0;        // collisions that missed (dropped where FitOptions::drops_misses)
   std::size_t unsettled = 0;     // collisions that stopped at a time limit
   Fit fit;
   /// Bootstrap interval per quantity (names as in the tables: q, M_r, M_G, sigma_G, phi_ratio,
