@@ -13,4 +13,10 @@ cd "$DIR"
 for f in distro-baver remnant psig-baver slopes; do
   head -c 8 "out/plots/$f.png" | od -An -c | grep -q "P   N   G" || { echo "FAIL: $f.png is not a PNG"; exit 1; }
 done
+# --plots runs the script without a shell: a quote, a space and a $ in the folder name are fine.
+ODD="out 'quoted' \$HOME"
+"$SAND" analyse f.jsonl -o "$ODD" --plots > /dev/null
+for f in distro-baver remnant psig-baver slopes; do
+  head -c 8 "$ODD/plots/$f.png" | od -An -c | grep -q "P   N   G" || { echo "FAIL: --plots into '$ODD': $f.png"; exit 1; }
+done
 echo "PASS"

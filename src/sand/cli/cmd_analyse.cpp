@@ -1,8 +1,11 @@
 // sand analyse RESULTS.jsonl [MORE.jsonl ...] [--json | --csv] [-o DIR] [--compare REFDIR] [--plots]
 // Impact-parameter averaging, F(m), the seed's fits, recipe tables and the comparison with the
 // seed's tables (see docs/study.md).
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +24,8 @@
 #include "sand/study/analysis.hpp"
 #include "sand/study/hdf5_out.hpp"
 #include "sand/study/results.hpp"
+
+extern char** environ;
 
 namespace sand::cli {
 namespace {
@@ -185,8 +190,21 @@ void run(const AnalyseArgs& a) {
     if (a.out_dir.empty()) throw Error("--plots needs -o DIR");
     const std::string script = find_plot_script();
     if (script.empty()) throw Error("--plots: scripts/plot_study.py not found (run from the source tree)");
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}/analysis.json' '{}/plots'", script, a.out_dir, a.out_dir);
-    if (std::system(cmd.c_str()) != 0) throw Error("--plots: the plotting script failed: " + cmd);
+    // Run without a shell (posix_spawn with an argument vector), so that no character of a path
+    // (a quote, a space, a $) can change the command.
+    const std::vector<std::string> args = {"/usr/bin/python3", script, a.out_dir + "/analysis.json", a.out_dir + "/plots"};
+    std::vector<char*> argv;
+    for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+      throw Error("--plots: cannot start /usr/bin/python3 (install python3-matplotlib: scripts/install-deps)");
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+      if (errno != EINTR) throw Error("--plots: lost the plotting process");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      throw Error(fmt::format("--plots: the plotting script failed: /usr/bin/python3 {} {}/analysis.json {}/plots", script,
+                              a.out_dir, a.out_dir));
   }
 }
 
