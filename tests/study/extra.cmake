@@ -17,3 +17,7 @@ endif()
 add_test(NAME study.plots
          COMMAND bash ${_study_dir}/plots.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study.plots PROPERTIES LABELS "study" TIMEOUT 120)
+
+add_test(NAME study.reproduction_plots
+         COMMAND bash ${_study_dir}/reproduction_plots.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study.reproduction_plots PROPERTIES LABELS "study" TIMEOUT 60)
