@@ -585,10 +585,12 @@ double axis_of(const Fit& f, std::string_view axis) {
 /// Builds the table of one quantity over (velocity rows, class columns) from points of one
 /// mass ratio (and one b). Rows with a missing or non-finite cell are dropped (reported).
 /// Which number of a point a table holds: the estimate or an end of its bootstrap interval.
-enum class CellValue { estimate, lower, upper };
+/// or the fewest orientations run at one of its impact parameters (an interval needs two).
+enum class CellValue { estimate, lower, upper, orientations };
 
 double cell_value(const Point& p, std::string_view q, CellValue which) {
   if (which == CellValue::estimate) return fit_quantity(p.fit, q);
+  if (which == CellValue::orientations) return static_cast<double>(p.orientations_min);
   const auto it = p.interval.find(std::string(q));
   if (it == p.interval.end()) return NAN;
   return which == CellValue::lower ? it->second.lo : it->second.hi;
@@ -704,14 +706,20 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
         replicates = std::max(replicates, p->bootstrap_replicates);
       }
       if (replicates == 0) continue;
-      for (const auto& [which, end] : {std::pair{CellValue::lower, "lo"}, std::pair{CellValue::upper, "hi"}}) {
+      for (const auto& [which, end] : {std::pair{CellValue::lower, "lo"}, std::pair{CellValue::upper, "hi"},
+                                       std::pair{CellValue::orientations, "orientations"}}) {
         std::string end_note;
         auto te = build_table(pts, qd, end_note, which);
         if (!te) continue;
-        te->set_meta("interval", fmt::format("{} end of the bootstrap interval holding {:g}% of {} replicates (stratified by b); "
+        const std::string_view e = end;
+        if (e == "orientations") {
+          te->quantity = "orientations";
+          te->set_meta("description", "fewest orientations run at one impact parameter of the cell (an interval needs 2)");
+        }
+        te->set_meta("interval", fmt::format("{} of the bootstrap interval holding {:g}% of {} replicates (stratified by b); "
                                              "{} of {} points have more than one orientation at every b",
-                                             end == std::string_view("lo") ? "lower" : "upper", 100 * interval_level,
-                                             replicates, complete, cells));
+                                             e == "lo" ? "lower end" : e == "hi" ? "upper end" : "orientations per cell",
+                                             100 * interval_level, replicates, complete, cells));
         emit(*te, fmt::format("{}/interval/{}_{}.csv", dir, name, end), name.substr(0, name.find('_')), r,
              "averaged (seed eq. b-average)");
       }
@@ -823,6 +831,9 @@ std::string compare_tables(const std::string& dir, const std::string& reference,
     const std::string lo_path = fmt::format("{}/interval/{}_lo.csv", dir, name);
     const std::string hi_path = fmt::format("{}/interval/{}_hi.csv", dir, name);
     if (fs::exists(lo_path) && fs::exists(hi_path)) lo_t = recipe::read_table(lo_path), hi_t = recipe::read_table(hi_path);
+    std::optional<recipe::Table> n_t;  // orientations per cell: an interval from one is no interval
+    const std::string n_path = fmt::format("{}/interval/{}_orientations.csv", dir, name);
+    if (fs::exists(n_path)) n_t = recipe::read_table(n_path);
     // Mass ratios span decades: their differences are taken in log10.
     const bool in_log = std::string_view(name) == "global_M_r" || std::string_view(name) == "local_ejected_mass";
     out += fmt::format("\n## {}: {} over {} (rows) and phi_ini (columns); cells: seed / sand{} (sand - seed{})\n\n", name,
@@ -832,7 +843,7 @@ std::string compare_tables(const std::string& dir, const std::string& reference,
     out += "\n|---|";
     for (std::size_t j = 0; j < ref.n_cols(); ++j) out += "---|";
     out += "\n";
-    std::size_t compared = 0, with_interval = 0, inside = 0;
+    std::size_t compared = 0, with_interval = 0, inside = 0, single = 0;
     double sq = 0;
     for (std::size_t i = 0; i < ref.n_rows(); ++i) {
       const double x = ref.rows.values[i];
@@ -855,7 +866,11 @@ std::string compare_tables(const std::string& dir, const std::string& reference,
         cellj["difference"] = std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json(nullptr);
         std::string iv;
         const auto lo = value_at(lo_t, x, phi), hi = value_at(hi_t, x, phi);
-        if (lo && hi) {
+        const auto n_or = value_at(n_t, x, phi);
+        if (lo && hi && n_or && *n_or < 2) {
+          ++single;
+          iv = " [1 orientation]";
+        } else if (lo && hi) {
           ++with_interval;
           const bool in = *lo <= seed_v && seed_v <= *hi;
           inside += in ? 1 : 0;
@@ -871,10 +886,14 @@ std::string compare_tables(const std::string& dir, const std::string& reference,
     const double rms = compared ? std::sqrt(sq / static_cast<double>(compared)) : NAN;
     out += fmt::format("\n{} of {} seed cells compared; RMS difference {:.3g}{}", compared, ref.n_rows() * ref.n_cols(), rms,
                        in_log ? " (log10)" : "");
-    if (lo_t) out += fmt::format("; the seed's value lies inside our interval in {} of {} cells (* marks the others)", inside, with_interval);
+    if (lo_t) out += fmt::format("; the seed's value lies inside our interval in {} of {} cells with an interval (* marks the others)", inside, with_interval);
+    if (single) out += fmt::format("; {} cells have one orientation at some b (no interval)", single);
     out += "\n";
     summary += fmt::format("| {} | {} / {} | {:.3g}{} | {} |\n", name, compared, ref.n_rows() * ref.n_cols(), rms,
-                           in_log ? " (log10)" : "", lo_t ? fmt::format("{} of {}", inside, with_interval) : std::string("-"));
+                           in_log ? " (log10)" : "",
+                           lo_t ? fmt::format("{} of {}{}", inside, with_interval,
+                                              single ? fmt::format(" ({} cells: 1 orientation)", single) : std::string())
+                                : std::string("-"));
   }
   if (out.empty()) return "no table of the same name in both directories\n";
   return "\n| table | cells compared | RMS (sand - seed) | seed inside our interval |\n|---|---|---|---|\n" + summary + out;
