@@ -17,7 +17,9 @@
 /// (it is an artefact of the step; for a spring slipping steadily it makes the booked loss
 /// exactly the limiting force times the slip, k x_crit (|x| - x_crit), as in Wada et al. 2007).
 /// With it the budget closes to second order in dt.
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "sand/core/quaternion.hpp"
 #include "sand/core/vec3.hpp"
@@ -71,11 +73,14 @@ struct PairState {
 };
 inline constexpr std::uint32_t kCreated = 1, kBroken = 2;
 
-struct PairForce {
-  Vec3 f;   // force on i (j gets -f) [dyn]
-  Vec3 t1;  // torque on i [dyn cm]
-  Vec3 t2;  // torque on j [dyn cm]
+/// A pair's force and torques; V = Vec3 (PairForce), or batch::V3 for a lane pack.
+template <class V>
+struct Forces {
+  V f;   // force on i (j gets -f) [dyn]
+  V t1;  // torque on i [dyn cm]
+  V t2;  // torque on j [dyn cm]
 };
+using PairForce = Forces<Vec3>;
 
 /// Per-chunk accumulators [erg] and event counts.
 struct PairTally {
@@ -88,23 +93,93 @@ struct PairEnergy {
   double normal = 0, rolling = 0, sliding = 0, twisting = 0;
 };
 
-/// Turns the unit vector n by the rotation vector th (angle |th| about th/|th|), Rodrigues'
-/// formula n + sin|th|/|th| (th x n) + (1 - cos|th|)/|th|^2 th x (th x n), with series for
-/// |th| < 0.01 (error < 1e-17) and renormalised by one Newton step for 1/sqrt (no sqrt).
+// ---------------------------------------------------------------------------------------------
+// The law of a contact that stays in contact, written once: templated on the number type T and
+// its 3-vector V, (double, Vec3) for the scalar reference evaluate_pair below and (lane pack,
+// batch::V3) for the batched kernel (pair_batch.hpp), so a change of the physics is one edit
+// here or in the channel headers. Both paths evaluate the same expressions in the same order,
+// so a lane's result is the scalar one to the bit (tests/physics/test_kernels.cpp, PairBatch).
+
+/// Rodrigues' formula n + s (th x n) + c th x (th x n) for s = sin|th|/|th| and
+/// c = (1 - cos|th|)/|th|^2, renormalised by one Newton step for 1/sqrt (no sqrt).
+template <class T, class V>
+inline V rodrigues(const V& n, const V& th, const T& s, const T& c) {
+  const V a = cross(th, n);
+  const V r = n + s * a + c * cross(th, a);
+  return (1.5 - 0.5 * norm2(r)) * r;
+}
+/// |th|^2 below which turn() takes the series of s and c (error < 1e-17).
+inline constexpr double kTurnSeries = 1e-4;
+/// n turned by th with the series of s and c, for |th|^2 = t2 < kTurnSeries.
+template <class T, class V>
+inline V turn_series(const V& n, const V& th, const T& t2) {
+  const T s = 1.0 - t2 * (1.0 / 6.0) + t2 * t2 * (1.0 / 120.0);
+  const T c = 0.5 - t2 * (1.0 / 24.0) + t2 * t2 * (1.0 / 720.0);
+  return rodrigues(n, th, s, c);
+}
+
+/// The pointers' relative geometry, shared by the slip tests, the forces and the energy:
+/// dn = n1 - n2, dnn = dn . n_c, dp = Delta n_perp (zeta = r dp), sum = n1 + n2 (xi = R sum).
+template <class T, class V>
+struct Pointers {
+  V dp, sum;
+  T dnn, dp2, sum2;  // dp2 = |dp|^2, sum2 = |sum|^2
+};
+template <class V>
+inline auto pointers(const V& n1, const V& n2, const V& nc) {
+  const V dn = n1 - n2;
+  const auto dnn = dot(dn, nc);
+  const V dp = dn - dnn * nc;
+  const V sum = n1 + n2;
+  return Pointers<std::remove_const_t<decltype(dnn)>, V>{dp, sum, dnn, norm2(dp), norm2(sum)};
+}
+
+/// Past the rolling, sliding, twisting limit (bool or lane mask).
+template <class T>
+inline auto rolls(const ContactParams& p, const T& sum2) { return p.R * p.R * sum2 > p.xi_crit * p.xi_crit; }
+template <class T>
+inline auto slides(const ContactParams& p, const T& dp2) { return p.r * p.r * dp2 > p.zeta_crit * p.zeta_crit; }
+template <class T>
+inline auto twists(const ContactParams& p, const T& phi) {
+  using std::abs;
+  return abs(phi) > p.phi_crit;
+}
+
+/// The twist angle after the step: phi + dt (w1 - w2) . n_c (half-step spins).
+template <class T, class V>
+inline T twisted(const ContactParams& p, const T& phi, const V& w1, const V& w2, const V& nc) {
+  return phi + p.dt * dot(w1 - w2, nc);
+}
+
+/// JKR normal force at state s [dyn] (the upper branch, delta >= -delta_c).
+template <class T>
+inline T jkr_force(const ContactParams& p, const T& s) { return p.F_c * jkr::force_scaled(s); }
+
+/// Normal force fn along n_c plus the spring forces and torques of rolling, sliding, twisting.
+template <class T, class V>
+inline Forces<V> contact_forces(const ContactParams& p, const V& n1, const V& n2, const V& nc, const T& inv_d,
+                                const T& fn, const T& phi, const Pointers<T, V>& g) {
+  const V tr = rolling::torque1(n1, n2, p.R, p.k_r);
+  const V tt = twisting::torque1(phi, nc, p.k_t);
+  const sliding::Result<V> sl = sliding::forces(n1, n2, g.dnn, g.dp, inv_d, p.r, p.k_s);
+  return {fn * nc + sl.force1, tr + tt + sl.torque1, sl.torque2 - tr - tt};
+}
+
+/// Elastic energy of the springs (rolling, sliding, twisting) [erg].
+template <class T, class V>
+inline T spring_energy(const ContactParams& p, const T& phi, const Pointers<T, V>& g) {
+  const double ks = p.k_s * p.r * p.r;  // [erg]
+  const double kr = p.k_r * p.R * p.R;  // [erg]
+  return 0.5 * (kr * g.sum2 + ks * g.dp2 + p.k_t * phi * phi);
+}
+
+/// Turns the unit vector n by the rotation vector th (angle |th| about th/|th|): the series for
+/// small angles, sin and cos otherwise.
 inline Vec3 turn(const Vec3& n, const Vec3& th) {
   const double t2 = norm2(th);
-  double s, c;
-  if (t2 < 1e-4) [[likely]] {
-    s = 1.0 - t2 * (1.0 / 6.0) + t2 * t2 * (1.0 / 120.0);
-    c = 0.5 - t2 * (1.0 / 24.0) + t2 * t2 * (1.0 / 720.0);
-  } else {
-    const double t = std::sqrt(t2);
-    s = std::sin(t) / t;
-    c = (1.0 - std::cos(t)) / t2;
-  }
-  const Vec3 a = cross(th, n);
-  const Vec3 r = n + s * a + c * cross(th, a);
-  return (1.5 - 0.5 * norm2(r)) * r;
+  if (t2 < kTurnSeries) [[likely]] return turn_series(n, th, t2);
+  const double t = std::sqrt(t2);
+  return rodrigues(n, th, std::sin(t) / t, (1.0 - std::cos(t)) / t2);
 }
 
 /// Normal JKR energy measured from touching, at state s [erg]; beyond the break point (only
@@ -201,7 +276,7 @@ inline void evaluate_pair(const ContactParams& p, PairState& st, const Vec3& x1,
   if (delta < -p.delta_c) {
     fn = p.F_break;  // only reachable with breaking off
   } else {
-    fn = p.F_c * jkr::force_scaled(st.s);
+    fn = jkr_force(p, st.s);
   }
   if (p.damp_coef > 0.0) {
     const double ddelta = delta - st.delta_prev;
@@ -216,20 +291,17 @@ inline void evaluate_pair(const ContactParams& p, PairState& st, const Vec3& x1,
   if (twist) {
     st.b1 = turn(st.b1, p.dt * w1);
     st.b2 = turn(st.b2, p.dt * w2);
-    st.phi += p.dt * dot(w1 - w2, nc);
+    st.phi = twisted(p, st.phi, w1, w2, nc);
   }
   Vec3 n1 = st.b1;
   Vec3 n2 = st.b2;
-  Vec3 dn = n1 - n2;
-  double dnn = dot(dn, nc);
-  Vec3 dp = dn - dnn * nc;  // Delta n_perp: zeta = r dp
-  Vec3 sum = n1 + n2;       // xi = R sum
+  Pointers<double, Vec3> g = pointers(n1, n2, nc);
 
   if (p.inelastic) {
-    const bool roll_slip = p.R * p.R * norm2(sum) > p.xi_crit * p.xi_crit;
-    const bool slide_slip = p.r * p.r * norm2(dp) > p.zeta_crit * p.zeta_crit;
+    const bool roll_slip = rolls(p, g.sum2);
+    const bool slide_slip = slides(p, g.dp2);
     if (roll_slip || slide_slip) [[unlikely]] {
-      double before = 0.5 * (p.k_r * p.R * p.R * norm2(sum) + p.k_s * p.r * p.r * norm2(dp));
+      double before = 0.5 * (p.k_r * p.R * p.R * g.sum2 + p.k_s * p.r * p.r * g.dp2);
       if (roll_slip) {
         const double ex = rolling::correct(n1, n2, p.R, p.r, p.xi_crit);
         const double after = rolling::energy(n1, n2, p.R, p.k_r) + sliding::energy(n1, n2, nc, p.r, p.k_s);
@@ -243,25 +315,14 @@ inline void evaluate_pair(const ContactParams& p, PairState& st, const Vec3& x1,
       }
       st.b1 = n1;
       st.b2 = n2;
-      dn = n1 - n2;
-      dnn = dot(dn, nc);
-      dp = dn - dnn * nc;
-      sum = n1 + n2;
+      g = pointers(n1, n2, nc);
     }
     tally.twisting += twisting::correct(st.phi, p.phi_crit, p.k_t);
   }
 
-  // Forces and torques (sliding.hpp, rolling.hpp, twisting.hpp written out on the shared
-  // intermediate vectors).
-  const double ks = p.k_s * p.r * p.r;   // [erg]
-  const double kr = p.k_r * p.R * p.R;   // [erg]
-  const Vec3 tr = (-kr) * cross(n1, n2);
-  const Vec3 tt = (-p.k_t * st.phi) * nc;
-  out.f = (fn + 0.0) * nc + (ks * dnn * inv_d) * dp;
-  out.t1 = tr + tt - ks * cross(n1, dp);
-  out.t2 = ks * cross(n2, dp) - tr - tt;
+  out = contact_forces(p, n1, n2, nc, inv_d, fn, st.phi, g);
   // Elastic energy held now (for the event energy when the contact breaks).
-  st.energy = normal_energy(p, st.s, delta) + 0.5 * (kr * norm2(sum) + ks * norm2(dp) + p.k_t * st.phi * st.phi);
+  st.energy = normal_energy(p, st.s, delta) + spring_energy(p, st.phi, g);
   // A contact formed in this step: the coming second half kick of its force, plus the energy
   // it now holds, were made up from nothing.
   if (st.event == kCreated) st.event_energy = half_kick_work(out, v1, v2, w1, w2, p.dt, mass, inertia, true) + st.energy;

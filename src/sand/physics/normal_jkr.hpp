@@ -23,9 +23,10 @@ inline double s_touch() { return std::cbrt(2.0 / 3.0); }
 
 /// delta/delta_c as a function of s = sqrt(a/a0).
 inline double delta_scaled(double s) { return std::cbrt(6.0) * (2.0 * s * s * s * s - (4.0 / 3.0) * s); }
-/// F/F_c as a function of s.
-constexpr double force_scaled(double s) {
-  const double s3 = s * s * s;
+/// F/F_c as a function of s (T: double, or a SIMD lane pack in pair_batch.hpp).
+template <class T>
+constexpr T force_scaled(const T& s) {
+  const T s3 = s * s * s;
   return 4.0 * (s3 * s3 - s3);
 }
 /// 6^(1/3).
@@ -71,12 +72,5 @@ inline double solve_s(double d, double guess, double inv_cbrt6, double sb) {
   }
   return s;
 }
-
-/// Closed-form constants of the JKR law for one material.
-struct Params {
-  double F_c;      // pull-off force 3 pi gamma R [dyn]
-  double delta_c;  // critical pull-apart distance [cm]
-  double a0;       // equilibrium contact radius [cm]
-};
 
 }  // namespace sand::physics::jkr

@@ -40,6 +40,7 @@ struct V3 {
 inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline V3 operator*(const Lanes& s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
 inline Lanes dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Lanes norm2(const V3& a) { return dot(a, a); }
 inline V3 cross(const V3& a, const V3& b) {
@@ -65,15 +66,6 @@ inline void store3_where(const Mask& ok, const V3& v, std::array<std::vector<dou
 inline V3 gather(const Vec3* x, const std::uint32_t* idx) {
   return {Lanes([&](auto l) { return x[idx[l]].x; }), Lanes([&](auto l) { return x[idx[l]].y; }),
           Lanes([&](auto l) { return x[idx[l]].z; })};
-}
-
-/// Series form of turn() (contact_law.hpp) for |th|^2 = t2 < 1e-4.
-inline V3 turn_small(const V3& n, const V3& th, const Lanes& t2) {
-  const Lanes s = 1.0 - t2 * (1.0 / 6.0) + t2 * t2 * (1.0 / 120.0);
-  const Lanes c = 0.5 - t2 * (1.0 / 24.0) + t2 * t2 * (1.0 / 720.0);
-  const V3 a = cross(th, n);
-  const V3 r = n + s * a + c * cross(th, a);
-  return (1.5 - 0.5 * norm2(r)) * r;
 }
 
 /// Evaluates pairs k0 .. k0 + kWidth - 1 of `t` (the pair loop's half-step spins `w`,
@@ -117,38 +109,25 @@ inline V3 turn_small(const V3& n, const V3& th, const Lanes& t2) {
     stdx::where(again, step) = step3;
   }
   ok = ok && stdx::abs(step) <= 1e-6 * s;
-  const Lanes s3 = s * s * s;
-  const Lanes fn = (4.0 * p.F_c) * (s3 * s3 - s3);
+  const Lanes fn = jkr_force(p, s);
 
   // Pointers turned with their monomers over the step, twist increment.
   const V3 wi = gather(w, ii), wj = gather(w, jj);
   const V3 th1 = p.dt * wi, th2 = p.dt * wj;
   const Lanes t21 = norm2(th1), t22 = norm2(th2);
-  ok = ok && t21 < 1e-4 && t22 < 1e-4;
-  const V3 n1 = turn_small(load3(t.b1, k0), th1, t21);
-  const V3 n2 = turn_small(load3(t.b2, k0), th2, t22);
-  const Lanes phi = load(t.phi.data() + k0) + p.dt * dot(wi - wj, nc);
-  const V3 dn = n1 - n2;
-  const Lanes dnn = dot(dn, nc);
-  const V3 dp = dn - dnn * nc;
-  const V3 sum = n1 + n2;
-  const Lanes sum2 = norm2(sum), dp2 = norm2(dp);
-  if (p.inelastic)
-    ok = ok && (p.R * p.R) * sum2 <= p.xi_crit * p.xi_crit && (p.r * p.r) * dp2 <= p.zeta_crit * p.zeta_crit &&
-         stdx::abs(phi) <= p.phi_crit;
+  ok = ok && t21 < kTurnSeries && t22 < kTurnSeries;
+  const V3 n1 = turn_series(load3(t.b1, k0), th1, t21);
+  const V3 n2 = turn_series(load3(t.b2, k0), th2, t22);
+  const Lanes phi = twisted(p, load(t.phi.data() + k0), wi, wj, nc);
+  const Pointers<Lanes, V3> g = pointers(n1, n2, nc);
+  if (p.inelastic) ok = ok && !rolls(p, g.sum2) && !slides(p, g.dp2) && !twists(p, phi);
 
   // Forces, torques and the energy held, as in evaluate_pair.
-  const double ks = p.k_s * p.r * p.r;
-  const double kr = p.k_r * p.R * p.R;
-  const V3 tr = Lanes(-kr) * cross(n1, n2);
-  const V3 tt = (-p.k_t * phi) * nc;
-  const V3 force = fn * nc + (ks * dnn * inv_d) * dp;
-  const V3 t1 = tr + tt - Lanes(ks) * cross(n1, dp);
-  const V3 t2 = Lanes(ks) * cross(n2, dp) - tr - tt;
+  const Forces<V3> f = contact_forces(p, n1, n2, nc, inv_d, fn, phi, g);
+  const Lanes s3 = s * s * s;
   const Lanes s4 = s3 * s;
   const Lanes u_jkr = (4.0 * jkr::kCbrt6) * (0.8 * s4 * s4 * s * s - (4.0 / 3.0) * s4 * s3 + (1.0 / 3.0) * s4);
-  const Lanes energy =
-      (u_jkr - p.u_touch) * (p.F_c * p.delta_c) + 0.5 * (kr * sum2 + ks * dp2 + p.k_t * phi * phi);
+  const Lanes energy = (u_jkr - p.u_touch) * (p.F_c * p.delta_c) + spring_energy(p, phi, g);
 
   store_where(ok, s, t.s.data() + k0);
   store_where(ok, phi, t.phi.data() + k0);
@@ -158,7 +137,7 @@ inline V3 turn_small(const V3& n, const V3& th, const Lanes& t2) {
   store3_where(ok, n2, t.b2, k0);
   // Forces lane by lane into the per-pair records (an apart lane's force is zero already).
   alignas(64) double out[9][kWidth];
-  const Lanes* comps[9] = {&force.x, &force.y, &force.z, &t1.x, &t1.y, &t1.z, &t2.x, &t2.y, &t2.z};
+  const Lanes* comps[9] = {&f.f.x, &f.f.y, &f.f.z, &f.t1.x, &f.t1.y, &f.t1.z, &f.t2.x, &f.t2.y, &f.t2.z};
   for (int c = 0; c < 9; ++c) comps[c]->copy_to(out[c], stdx::vector_aligned);
   unsigned rest = 0;
   for (std::size_t l = 0; l < kWidth; ++l) {

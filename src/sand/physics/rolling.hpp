@@ -17,9 +17,11 @@ namespace sand::physics::rolling {
 [[nodiscard]] inline double energy(const Vec3& n1, const Vec3& n2, double R, double k_r) {
   return 0.5 * k_r * norm2(displacement(n1, n2, R));
 }
-/// Torque on monomer 1 (monomer 2 gets the negative) [dyn cm].
-[[nodiscard]] inline Vec3 torque1(const Vec3& n1, const Vec3& n2, double R, double k_r) {
-  return (-k_r * R * R) * cross(n1, n2);
+/// Torque on monomer 1 (monomer 2 gets the negative) [dyn cm]. V is Vec3 or a SIMD lane pack's
+/// 3-vector (pair_batch.hpp): the composer (contact_law.hpp) calls it for both.
+template <class V>
+[[nodiscard]] inline V torque1(const V& n1, const V& n2, double R, double k_r) {
+  return (-(k_r * R * R)) * cross(n1, n2);
 }
 
 /// Moves the pointers back so that |xi| returns to xi_crit if it exceeds it. Returns the

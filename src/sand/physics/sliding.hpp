@@ -21,17 +21,21 @@ namespace sand::physics::sliding {
   return 0.5 * k_s * r * r * norm2(dn_perp(n1, n2, nc));
 }
 
+/// Force on monomer 1 (monomer 2 gets the negative) and the torques, from the pointer geometry
+/// the composer has at hand: dnn = Delta n . n_c, dp = Delta n_perp, inv_d = 1/d. T, V: double
+/// and Vec3, or a SIMD lane pack and its 3-vector (pair_batch.hpp; contact_law.hpp calls it for
+/// both).
+template <class V>
 struct Result {
-  Vec3 force1;   // force on monomer 1 [dyn]
-  Vec3 torque1;  // [dyn cm]
-  Vec3 torque2;  // [dyn cm]
+  V force1;   // force on monomer 1 [dyn]
+  V torque1;  // [dyn cm]
+  V torque2;  // [dyn cm]
 };
-[[nodiscard]] inline Result forces(const Vec3& n1, const Vec3& n2, const Vec3& nc, double d, double r, double k_s) {
-  const Vec3 dn = n1 - n2;
-  const double dnn = dot(dn, nc);
-  const Vec3 p = dn - dnn * nc;
+template <class T, class V>
+[[nodiscard]] inline Result<V> forces(const V& n1, const V& n2, const T& dnn, const V& dp, const T& inv_d, double r,
+                                      double k_s) {
   const double kr2 = k_s * r * r;
-  return {(kr2 * dnn / d) * p, (-kr2) * cross(n1, p), kr2 * cross(n2, p)};
+  return {(kr2 * dnn * inv_d) * dp, (-kr2) * cross(n1, dp), kr2 * cross(n2, dp)};
 }
 
 /// Moves the pointers back so that |zeta| returns to zeta_crit if it exceeds it. Returns the

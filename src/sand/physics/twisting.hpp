@@ -15,7 +15,10 @@
 namespace sand::physics::twisting {
 
 [[nodiscard]] constexpr double energy(double phi, double k_t) { return 0.5 * k_t * phi * phi; }
-[[nodiscard]] constexpr Vec3 torque1(double phi, const Vec3& nc, double k_t) { return (-k_t * phi) * nc; }
+/// Torque on monomer 1 (monomer 2 gets the negative) [dyn cm]; T, V: double and Vec3 or a SIMD
+/// lane pack and its 3-vector (pair_batch.hpp).
+template <class T, class V>
+[[nodiscard]] constexpr V torque1(const T& phi, const V& nc, double k_t) { return (-k_t * phi) * nc; }
 
 /// Clamps |phi| to phi_crit; returns the dissipated energy k_t phi_crit (|phi| - phi_crit)
 /// [erg] (the work of the limiting torque; see contact_law.hpp for why not the full drop of
