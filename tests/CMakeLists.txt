@@ -15,6 +15,11 @@ endfunction()
 
 sand_add_stage_tests(core sand::core)
 sand_add_stage_tests(physics sand::physics)
+# PairBatch (test_kernels.cpp) compares the batched kernel with the scalar one to the bit: both
+# evaluate the same templated law (contact_law.hpp). The build lets GCC contract a*b + c into
+# FMAs (-ffp-contract=fast), which it does differently in vector and scalar code (then lanes
+# differ from the scalar results by roundings, ~1e-12 relative); this file is compiled without.
+set_source_files_properties(physics/test_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 sand_add_stage_tests(aggregate sand::aggregate)
 sand_add_stage_tests(render sand::render)
 sand_add_stage_tests(collision sand::collision)

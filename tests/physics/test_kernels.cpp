@@ -310,9 +310,10 @@ Batch make_batch(const ContactParams& p, const std::vector<Lane>& kinds, Rng& rn
   return b;
 }
 
-/// a and b agree to 1e-11 of the quantity's natural scale (or of b, when b is larger).
-void expect_close(double a, double b, double scale, const char* what, std::size_t k) {
-  EXPECT_NEAR(a, b, 1e-11 * std::max(scale, std::abs(b))) << what << " of pair " << k;
+/// a and b are the same number: the batch evaluates the same templated law (contact_law.hpp)
+/// as the scalar reference, expression by expression.
+void expect_same(double a, double b, const char* what, std::size_t k) {
+  EXPECT_EQ(a, b) << what << " of pair " << k << " (differs by " << a - b << ")";
 }
 
 TEST(PairBatch, AgreesWithTheScalarKernelAndHandsBackEveryEvent) {
@@ -357,17 +358,16 @@ TEST(PairBatch, AgreesWithTheScalarKernelAndHandsBackEveryEvent) {
                       tally);
         EXPECT_EQ(tally.events(), 0u);
         const PairForce got = fast.table.load_force(k);
-        const double fs = p.F_c, ts = p.F_c * p.r, es = p.F_c * p.delta_c;
-        expect_close(after.s, ref.s, 1.0, "s", k);
-        expect_close(after.phi, ref.phi, p.phi_crit, "phi", k);
-        expect_close(after.energy, ref.energy, es, "energy", k);
-        expect_close(after.delta_prev, ref.delta_prev, p.delta_c, "delta", k);
+        expect_same(after.s, ref.s, "s", k);
+        expect_same(after.phi, ref.phi, "phi", k);
+        expect_same(after.energy, ref.energy, "energy", k);
+        expect_same(after.delta_prev, ref.delta_prev, "delta", k);
         for (int c = 0; c < 3; ++c) {
-          expect_close(after.b1[c], ref.b1[c], 1.0, "b1", k);
-          expect_close(after.b2[c], ref.b2[c], 1.0, "b2", k);
-          expect_close(got.f[c], ref_f.f[c], fs, "force", k);
-          expect_close(got.t1[c], ref_f.t1[c], ts, "torque 1", k);
-          expect_close(got.t2[c], ref_f.t2[c], ts, "torque 2", k);
+          expect_same(after.b1[c], ref.b1[c], "b1", k);
+          expect_same(after.b2[c], ref.b2[c], "b2", k);
+          expect_same(got.f[c], ref_f.f[c], "force", k);
+          expect_same(got.t1[c], ref_f.t1[c], "torque 1", k);
+          expect_same(got.t2[c], ref_f.t2[c], "torque 2", k);
         }
       }
     }

@@ -165,6 +165,10 @@ inline Forces<V> contact_forces(const ContactParams& p, const V& n1, const V& n2
   return {fn * nc + sl.force1, tr + tt + sl.torque1, sl.torque2 - tr - tt};
 }
 
+/// JKR normal energy measured from touching at state s [erg] (the upper branch).
+template <class T>
+inline T jkr_energy(const ContactParams& p, const T& s) { return (jkr::energy_scaled(s) - p.u_touch) * p.F_c * p.delta_c; }
+
 /// Elastic energy of the springs (rolling, sliding, twisting) [erg].
 template <class T, class V>
 inline T spring_energy(const ContactParams& p, const T& phi, const Pointers<T, V>& g) {
@@ -187,7 +191,7 @@ inline Vec3 turn(const Vec3& n, const Vec3& th) {
 inline double normal_energy(const ContactParams& p, double s, double delta) {
   if (s <= p.s_break && delta < -p.delta_c)
     return (p.u_break - p.u_touch) * p.F_c * p.delta_c + p.F_break * (delta + p.delta_c);
-  return (jkr::energy_scaled(s) - p.u_touch) * p.F_c * p.delta_c;
+  return jkr_energy(p, s);
 }
 
 /// Elastic energies held by an active pair.

@@ -31,9 +31,10 @@ constexpr T force_scaled(const T& s) {
 }
 /// 6^(1/3).
 inline constexpr double kCbrt6 = 1.8171205928321397;
-/// U/(F_c delta_c) as a function of s, zero at a = 0.
-constexpr double energy_scaled(double s) {
-  const double s2 = s * s, s4 = s2 * s2;
+/// U/(F_c delta_c) as a function of s, zero at a = 0 (T: double, or a SIMD lane pack).
+template <class T>
+constexpr T energy_scaled(const T& s) {
+  const T s2 = s * s, s4 = s2 * s2;
   return 4.0 * kCbrt6 * (0.8 * s4 * s4 * s2 - (4.0 / 3.0) * s4 * s2 * s + (1.0 / 3.0) * s4);
 }
 

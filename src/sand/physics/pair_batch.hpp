@@ -124,10 +124,7 @@ inline V3 gather(const Vec3* x, const std::uint32_t* idx) {
 
   // Forces, torques and the energy held, as in evaluate_pair.
   const Forces<V3> f = contact_forces(p, n1, n2, nc, inv_d, fn, phi, g);
-  const Lanes s3 = s * s * s;
-  const Lanes s4 = s3 * s;
-  const Lanes u_jkr = (4.0 * jkr::kCbrt6) * (0.8 * s4 * s4 * s * s - (4.0 / 3.0) * s4 * s3 + (1.0 / 3.0) * s4);
-  const Lanes energy = (u_jkr - p.u_touch) * (p.F_c * p.delta_c) + spring_energy(p, phi, g);
+  const Lanes energy = jkr_energy(p, s) + spring_energy(p, phi, g);
 
   store_where(ok, s, t.s.data() + k0);
   store_where(ok, phi, t.phi.data() + k0);
