@@ -7,7 +7,7 @@
 //   E_br = A gamma^(5/3) R^(4/3) E*^(-2/3), A = 2.8e3 (seed, scaled) or 43 (DT97)
 //   k_r = 4 F_c / R,  k_s = 8 a0 G/(2(2-nu)),  k_t = 16/3 (G/2) a0^3   (Wada et al. 2007)
 //   zeta_crit = (2 - nu) a0 / (16 pi),  phi_crit = 1/(16 pi)
-// The JKR energies use the dimensionless curve of x = a/a0 = s^2 (see physics/normal_jkr.hpp):
+// The JKR energies use the dimensionless curve of x = a/a0 = s^2 (core/jkr_curve.hpp):
 //   U/(F_c delta_c) = 4 6^(1/3) [4/5 s^10 - 4/3 s^7 + 1/3 s^4].
 #include "sand/core/material.hpp"
 
@@ -20,18 +20,13 @@
 #include <toml++/toml.h>
 
 #include "sand/core/error.hpp"
+#include "sand/core/jkr_curve.hpp"
 #include "sand/core/units.hpp"
 
 namespace sand {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// Dimensionless JKR energy U/(F_c delta_c) at s = sqrt(a/a0), zero at a = 0.
-double jkr_energy_scaled(double s) {
-  const double s2 = s * s, s4 = s2 * s2;
-  return 4.0 * std::cbrt(6.0) * (0.8 * s4 * s4 * s2 - (4.0 / 3.0) * s4 * s2 * s + (1.0 / 3.0) * s4);
-}
 
 void require_positive(double v, const char* what) {
   if (!std::isfinite(v) || v <= 0.0) throw Error(fmt::format("material: {} must be positive and finite, got {}", what, v));
@@ -177,9 +172,9 @@ DerivedConstants derive(const Material& m) {
   const double br = std::pow(gamma, 5.0 / 3.0) * std::pow(R, 4.0 / 3.0) * std::pow(d.e_star, -2.0 / 3.0);
   d.E_br = 2.8e3 * br;
   d.E_br_dt97 = 43.0 * br;
-  const double s_break = 1.0 / std::cbrt(6.0);              // x = 6^(-2/3)
-  const double s_touch = std::cbrt(2.0 / 3.0);   // s = sqrt(x), x = (2/3)^(2/3)
-  d.E_break_jkr = (jkr_energy_scaled(s_break) - jkr_energy_scaled(1.0)) * d.F_c * d.delta_c;
+  const double s_break = jkr_curve::s_break();  // x = 6^(-2/3)
+  const double s_touch = jkr_curve::s_touch();  // s = sqrt(x), x = (2/3)^(2/3)
+  d.E_break_jkr = (jkr_curve::energy_scaled(s_break) - jkr_curve::energy_scaled(1.0)) * d.F_c * d.delta_c;
   d.k_r = 4.0 * d.F_c / R;
   d.k_s = 8.0 * d.a0 * d.shear_modulus / (2.0 * (2.0 - nu));
   d.k_t = 16.0 / 3.0 * (0.5 * d.shear_modulus) * d.a0 * d.a0 * d.a0;
@@ -189,7 +184,7 @@ DerivedConstants derive(const Material& m) {
     d.first_contact_energy = m.first_contact_energy;
   } else {
     // Loss of one touch-and-separate JKR cycle (formed at delta = 0, broken at -delta_c).
-    const double cycle = (jkr_energy_scaled(s_break) - jkr_energy_scaled(s_touch)) * d.F_c * d.delta_c;
+    const double cycle = (jkr_curve::energy_scaled(s_break) - jkr_curve::energy_scaled(s_touch)) * d.F_c * d.delta_c;
     d.first_contact_energy = std::max(0.0, d.E_br - cycle);
   }
   return d;
