@@ -100,6 +100,21 @@ struct PairEnergy {
 // here or in the channel headers. Both paths evaluate the same expressions in the same order,
 // so a lane's result is the scalar one to the bit (tests/physics/test_kernels.cpp, PairBatch).
 
+/// The line of centres of a pair: d = |dx| (d2 = |dx|^2), 1/d, the overlap delta = 2r - d and
+/// n_c = dx/d.
+template <class T, class V>
+struct Centres {
+  T d, inv_d, delta;
+  V nc;
+};
+template <class T, class V>
+inline Centres<T, V> centres(const ContactParams& p, const V& dx, const T& d2) {
+  using std::sqrt;
+  const T d = sqrt(d2);
+  const T inv_d = 1.0 / d;
+  return {d, inv_d, 2.0 * p.r - d, inv_d * dx};
+}
+
 /// Rodrigues' formula n + s (th x n) + c th x (th x n) for s = sin|th|/|th| and
 /// c = (1 - cos|th|)/|th|^2, renormalised by one Newton step for 1/sqrt (no sqrt).
 template <class T, class V>
@@ -269,10 +284,10 @@ inline void evaluate_pair(const ContactParams& p, PairState& st, const Vec3& x1,
     out = PairForce{};
     return;
   }
-  const double d = std::sqrt(d2);
-  const double inv_d = 1.0 / d;
-  const Vec3 nc = dx * inv_d;
-  const double delta = 2.0 * p.r - d;
+  const Centres<double, Vec3> ctr = centres(p, dx, d2);
+  const double inv_d = ctr.inv_d;
+  const Vec3 nc = ctr.nc;
+  const double delta = ctr.delta;
 
   // Normal: JKR (+ optional damping).
   double fn;

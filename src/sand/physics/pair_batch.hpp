@@ -88,10 +88,10 @@ inline V3 gather(const Vec3* x, const std::uint32_t* idx) {
     for (std::size_t l = 0; l < kWidth; ++l) rest |= static_cast<unsigned>(!apart[l]) << l;
     return rest;
   }
-  const Lanes d = stdx::sqrt(d2);
-  const Lanes inv_d = 1.0 / d;
-  const V3 nc = inv_d * dx;
-  const Lanes delta = 2.0 * p.r - d;
+  const Centres<Lanes, V3> ctr = centres(p, dx, d2);
+  const Lanes& inv_d = ctr.inv_d;
+  const V3& nc = ctr.nc;
+  const Lanes& delta = ctr.delta;
   ok = ok && delta >= -p.delta_c;
 
   // JKR: Halley iterations from the last root, as jkr::solve_s: at least two, then until the

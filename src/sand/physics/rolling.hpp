@@ -10,6 +10,7 @@
 /// n_i <- n_i - alpha_i Delta xi / r with alpha_i = 1/(1 - (n_i . Delta xi^)^2), renormalised.
 /// A 90 degree roll then dissipates k_r xi_crit pi R / 2 = 6 pi^2 gamma R xi_crit = E_roll.
 #include "sand/core/vec3.hpp"
+#include "sand/physics/pointer_slip.hpp"
 
 namespace sand::physics::rolling {
 
@@ -27,17 +28,7 @@ template <class V>
 /// Moves the pointers back so that |xi| returns to xi_crit if it exceeds it. Returns the
 /// excess |xi| - xi_crit before the correction (0 if none).
 inline double correct(Vec3& n1, Vec3& n2, double R, double r, double xi_crit) {
-  const Vec3 xi = displacement(n1, n2, R);
-  const double x2 = norm2(xi);
-  if (x2 <= xi_crit * xi_crit) return 0.0;
-  const double x = std::sqrt(x2);
-  const Vec3 dxi = (1.0 - xi_crit / x) * xi;
-  const Vec3 u = dxi / norm(dxi);
-  const double c1 = dot(n1, u), c2 = dot(n2, u);
-  const double a1 = 1.0 / (1.0 - c1 * c1), a2 = 1.0 / (1.0 - c2 * c2);
-  n1 = normalized(n1 - (a1 / r) * dxi);
-  n2 = normalized(n2 - (a2 / r) * dxi);
-  return x - xi_crit;
+  return pointer_slip::pull_back(n1, n2, displacement(n1, n2, R), xi_crit, r, r);
 }
 
 }  // namespace sand::physics::rolling

@@ -10,6 +10,7 @@
 /// part). Beyond |zeta| > zeta_crit (Wada et al. 2007): Delta zeta = (1 - zeta_crit/|zeta|) zeta,
 /// n1 <- n1 - alpha_1 Delta zeta/(2r), n2 <- n2 + alpha_2 Delta zeta/(2r), renormalised.
 #include "sand/core/vec3.hpp"
+#include "sand/physics/pointer_slip.hpp"
 
 namespace sand::physics::sliding {
 
@@ -41,17 +42,7 @@ template <class T, class V>
 /// Moves the pointers back so that |zeta| returns to zeta_crit if it exceeds it. Returns the
 /// excess |zeta| - zeta_crit before the correction (0 if none).
 inline double correct(Vec3& n1, Vec3& n2, const Vec3& nc, double r, double zeta_crit) {
-  const Vec3 zeta = r * dn_perp(n1, n2, nc);
-  const double z2 = norm2(zeta);
-  if (z2 <= zeta_crit * zeta_crit) return 0.0;
-  const double z = std::sqrt(z2);
-  const Vec3 dz = (1.0 - zeta_crit / z) * zeta;
-  const Vec3 u = dz / norm(dz);
-  const double c1 = dot(n1, u), c2 = dot(n2, u);
-  const double a1 = 1.0 / (1.0 - c1 * c1), a2 = 1.0 / (1.0 - c2 * c2);
-  n1 = normalized(n1 - (a1 / (2.0 * r)) * dz);
-  n2 = normalized(n2 + (a2 / (2.0 * r)) * dz);
-  return z - zeta_crit;
+  return pointer_slip::pull_back(n1, n2, r * dn_perp(n1, n2, nc), zeta_crit, 2.0 * r, -(2.0 * r));
 }
 
 }  // namespace sand::physics::sliding
