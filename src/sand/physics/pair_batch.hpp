@@ -5,15 +5,16 @@
 ///
 /// The common case is a pair that stays as it was: either out of reach and not in contact, or
 /// in contact, staying in contact, with every spring below its limit. For such a pair the
-/// batch does exactly what evaluate_pair (contact_law.hpp) does, written without branches:
-/// the JKR solve with two Halley iterations from the last root, the pointers turned by
-/// dt omega (series form of Rodrigues' formula), the spring forces and torques, the elastic
-/// energy held. Every other lane -- a contact forming or breaking, a spring past its limit, a
+/// batch does what evaluate_pair (contact_law.hpp) does, without branches and with the same
+/// templated functions of contact_law.hpp and the channel headers (the law is written once;
+/// this file holds the lane pack's 3-vector, the masks, loads and stores): the JKR solve with
+/// two Halley iterations from the last root, the pointers turned by dt omega (series form of
+/// Rodrigues' formula), the spring forces and torques, the elastic energy held. Every other lane -- a contact forming or breaking, a spring past its limit, a
 /// large rotation in one step, a JKR solve that needs a third iteration -- is left untouched
 /// and reported in the returned bit mask; the caller evaluates those with evaluate_pair from
 /// the unchanged state. So the batch never decides physics on its own: it is a faster
 /// evaluation of the branch-free path, and tests/physics/test_kernels.cpp (PairBatch) checks that it
-/// agrees with evaluate_pair lane by lane.
+/// gives evaluate_pair's numbers lane by lane, to the bit.
 #include <cstddef>
 #include <cstdint>
 // GCC 12's AVX-512 intrinsics, inlined from <experimental/simd>, warn of a maybe-uninitialised
@@ -122,7 +123,7 @@ inline V3 gather(const Vec3* x, const std::uint32_t* idx) {
   const Pointers<Lanes, V3> g = pointers(n1, n2, nc);
   if (p.inelastic) ok = ok && !rolls(p, g.sum2) && !slides(p, g.dp2) && !twists(p, phi);
 
-  // Forces, torques and the energy held, as in evaluate_pair.
+  // Forces, torques and the energy held.
   const Forces<V3> f = contact_forces(p, n1, n2, nc, inv_d, fn, phi, g);
   const Lanes energy = jkr_energy(p, s) + spring_energy(p, phi, g);
 
