@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "sand/aggregate/cell_grid.hpp"
+#include "sand/core/cell_grid.hpp"
 #include "sand/aggregate/union_find.hpp"
 
 namespace sand::aggregate {
@@ -21,7 +21,7 @@ SnapReport snap_near_contacts(Aggregate& agg, double snap_tol, double bond_tol) 
   // Every pair within reach, and the pieces they make.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   UnionFind sets(n);
-  detail::CellGrid grid(reach);
+  CellGrid grid(reach);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
       const double d = norm(agg.positions[i] - agg.positions[j]);

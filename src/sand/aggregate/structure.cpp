@@ -28,7 +28,7 @@
 
 #include <fmt/format.h>
 
-#include "sand/aggregate/cell_grid.hpp"
+#include "sand/core/cell_grid.hpp"
 #include "sand/aggregate/generators.hpp"
 #include "sand/aggregate/structure.hpp"
 #include "sand/aggregate/union_find.hpp"
@@ -290,7 +290,7 @@ double projected_area_pixel(const Aggregate& agg, const Vec3& direction, double 
 
 std::size_t count_contacts(const Aggregate& agg, double tol) {
   const double a = agg.monomer_radius;
-  detail::CellGrid grid(2.0 * a * (1.0 + tol));
+  CellGrid grid(2.0 * a * (1.0 + tol));
   const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   std::size_t pairs = 0;
   for (std::uint32_t i = 0; i < agg.size(); ++i) {
@@ -314,7 +314,7 @@ std::vector<int> touching_components(const Aggregate& agg, double tol) {
   const std::size_t n = agg.size();
   UnionFind sets(n);
   const double a = agg.monomer_radius;
-  detail::CellGrid grid(2.0 * a * (1.0 + tol));
+  CellGrid grid(2.0 * a * (1.0 + tol));
   const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {

@@ -31,7 +31,7 @@
 
 #include <fmt/format.h>
 
-#include "sand/aggregate/cell_grid.hpp"
+#include "sand/core/cell_grid.hpp"
 #include "sand/aggregate/generators.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"

@@ -21,7 +21,7 @@
 #include <fmt/format.h>
 
 #include "sand/aggregate/aggregate.hpp"
-#include "sand/aggregate/cell_grid.hpp"
+#include "sand/core/cell_grid.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/units.hpp"
 
@@ -249,7 +249,7 @@ Aggregate parse_xyz(const std::string& text, const std::string& name, const Read
   agg.monomer_radius = radius;
 
   // Overlaps and duplicates: every pair closer than 2a (1 - max_overlap).
-  detail::CellGrid grid(2.0 * radius);
+  CellGrid grid(2.0 * radius);
   const double dup2 = std::pow(opt.duplicate_distance * radius, 2);
   const double min_d = 2.0 * radius * (1.0 - opt.max_overlap);
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -73,7 +73,7 @@ struct System::Impl {
   std::vector<std::uint32_t> fill;
   std::vector<PairTally> tallies;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> scratch_pairs, keep_pairs;
-  CellGrid grid;
+  NeighborList grid;
   std::unordered_set<std::uint64_t> touched;
 
   EnergyBudget dissipated;  // only the dissipated_* fields are used
