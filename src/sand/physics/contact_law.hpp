@@ -97,8 +97,10 @@ struct PairEnergy {
 // The law of a contact that stays in contact, written once: templated on the number type T and
 // its 3-vector V, (double, Vec3) for the scalar reference evaluate_pair below and (lane pack,
 // batch::V3) for the batched kernel (pair_batch.hpp), so a change of the physics is one edit
-// here or in the channel headers. Both paths evaluate the same expressions in the same order,
-// so a lane's result is the scalar one to the bit (tests/physics/test_kernels.cpp, PairBatch).
+// here or in the channel headers. Both paths evaluate the same expressions in the same order:
+// compiled without FMA contraction a lane's result is the scalar one to the bit
+// (tests/physics/test_kernels.cpp, PairBatch); the build lets GCC contract a*b + c, which it
+// does differently in vector and scalar code, so there the two differ by roundings.
 
 /// The line of centres of a pair: d = |dx| (d2 = |dx|^2), 1/d, the overlap delta = 2r - d and
 /// n_c = dx/d.
