@@ -25,11 +25,12 @@ inline double s_touch() { return std::cbrt(2.0 / 3.0); }
 
 /// delta/delta_c as a function of s = sqrt(a/a0).
 inline double delta_scaled(double s) { return std::cbrt(6.0) * (2.0 * s * s * s * s - (4.0 / 3.0) * s); }
-/// F/F_c as a function of s (T: double, or a SIMD lane pack in pair_batch.hpp).
+/// F/F_c as a function of s (T: double, or a SIMD lane pack in pair_batch.hpp); times `scale`
+/// if given (the force F_c F/F_c in one multiplication: 4 scale is exact).
 template <class T>
-constexpr T force_scaled(const T& s) {
+constexpr T force_scaled(const T& s, double scale = 1.0) {
   const T s3 = s * s * s;
-  return 4.0 * (s3 * s3 - s3);
+  return (4.0 * scale) * (s3 * s3 - s3);
 }
 /// 6^(1/3).
 inline constexpr double kCbrt6 = 1.8171205928321397;

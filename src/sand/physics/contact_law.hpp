@@ -170,7 +170,7 @@ inline T twisted(const ContactParams& p, const T& phi, const V& w1, const V& w2,
 
 /// JKR normal force at state s [dyn] (the upper branch, delta >= -delta_c).
 template <class T>
-inline T jkr_force(const ContactParams& p, const T& s) { return p.F_c * jkr::force_scaled(s); }
+inline T jkr_force(const ContactParams& p, const T& s) { return jkr::force_scaled(s, p.F_c); }
 
 /// Normal force fn along n_c plus the spring forces and torques of rolling, sliding, twisting.
 template <class T, class V>

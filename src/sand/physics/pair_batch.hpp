@@ -121,7 +121,7 @@ inline V3 gather(const Vec3* x, const std::uint32_t* idx) {
   const V3 n2 = turn_series(load3(t.b2, k0), th2, t22);
   const Lanes phi = twisted(p, load(t.phi.data() + k0), wi, wj, nc);
   const Pointers<Lanes, V3> g = pointers(n1, n2, nc);
-  if (p.inelastic) ok = ok && !rolls(p, g.sum2) && !slides(p, g.dp2) && !twists(p, phi);
+  if (p.inelastic) ok = ok && !(rolls(p, g.sum2) || slides(p, g.dp2) || twists(p, phi));
 
   // Forces, torques and the energy held.
   const Forces<V3> f = contact_forces(p, n1, n2, nc, inv_d, fn, phi, g);
