@@ -15,11 +15,16 @@ endfunction()
 
 sand_add_stage_tests(core sand::core)
 sand_add_stage_tests(physics sand::physics)
-# PairBatch (test_kernels.cpp) compares the batched kernel with the scalar one to the bit: both
-# evaluate the same templated law (contact_law.hpp). The build lets GCC contract a*b + c into
-# FMAs (-ffp-contract=fast), which it does differently in vector and scalar code (then lanes
-# differ from the scalar results by roundings, ~1e-12 relative); this file is compiled without.
-set_source_files_properties(physics/test_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The lane-by-lane check of the batched kernel (tests/physics/pair_batch_check.hpp) runs in
+# test_physics as built, and here compiled without FMA contraction, where the batch and the
+# scalar kernel, the same templated law (contact_law.hpp), must agree to the bit. The build
+# lets GCC contract a*b + c (-ffp-contract=fast), which it does differently in vector and
+# scalar code; a program of its own, so no other object's copy of the inline kernels is linked.
+add_executable(test_physics_bitwise ${CMAKE_CURRENT_SOURCE_DIR}/physics/bitwise/test_pair_batch_bitwise.cpp)
+target_compile_options(test_physics_bitwise PRIVATE -ffp-contract=off)
+target_include_directories(test_physics_bitwise PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/physics)
+target_link_libraries(test_physics_bitwise PRIVATE sand::physics GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_physics_bitwise DISCOVERY_TIMEOUT 60 PROPERTIES LABELS physics)
 sand_add_stage_tests(aggregate sand::aggregate)
 sand_add_stage_tests(render sand::render)
 sand_add_stage_tests(collision sand::collision)

@@ -12,12 +12,15 @@
 #include "sand/physics/first_contact.hpp"
 #include "sand/physics/pair_batch.hpp"
 
+#include "pair_batch_check.hpp"
+
 namespace {
 
 using namespace sand;
 using namespace sand::physics;
 
 const double kIc = 1.0 / std::cbrt(6.0);
+using batch_test::quartz_params;
 
 TEST(Jkr, SpecialPoints) {
   const double sb = jkr::s_break();
@@ -58,37 +61,6 @@ TEST(Jkr, ForceIsTheDerivativeOfTheEnergy) {
     const double dn = jkr::energy_scaled(jkr::solve_s(d - h, 1.0, kIc, sb));
     EXPECT_NEAR((up - dn) / (2 * h), jkr::force_scaled(jkr::solve_s(d, 1.0, kIc, sb)), 1e-6) << d;
   }
-}
-
-/// Contact parameters of quartz with every channel elastic.
-ContactParams quartz_params(bool inelastic) {
-  const Material m = Material::quartz();
-  const DerivedConstants d = derive(m);
-  ContactParams p{};
-  p.r = m.radius;
-  p.R = d.reduced_radius;
-  p.make_dist2 = 4 * p.r * p.r;
-  p.break_dist2 = (2 * p.r + d.delta_c) * (2 * p.r + d.delta_c);
-  p.F_c = d.F_c;
-  p.delta_c = d.delta_c;
-  p.inv_delta_c = 1 / d.delta_c;
-  p.a0 = d.a0;
-  p.inv_cbrt6 = kIc;
-  p.s_break = jkr::s_break();
-  p.s_touch = jkr::s_touch();
-  p.u_touch = jkr::energy_scaled(p.s_touch);
-  p.u_break = jkr::energy_scaled(p.s_break);
-  p.F_break = d.F_c * jkr::force_scaled(p.s_break);
-  p.k_r = d.k_r;
-  p.k_s = d.k_s;
-  p.k_t = d.k_t;
-  p.xi_crit = m.xi_crit;
-  p.zeta_crit = d.zeta_crit;
-  p.phi_crit = d.phi_crit;
-  p.dt = 1e-10;
-  p.inelastic = inelastic;
-  p.breaking = true;
-  return p;
 }
 
 struct Config {
@@ -254,126 +226,7 @@ TEST(FirstContact, ImpulseRemovesTheEnergyAndKeepsMomentum) {
 
 }  // namespace
 
-// ---------------------------------------------------------------------------------------------
-// The batched kernel (pair_batch.hpp) against the scalar reference, lane by lane.
-
-namespace batch_test {
-
-enum class Lane { Regular, Fast, Apart, Forming, Breaking, Rolling, Spinning };
-
-/// A table of pairs (2k, 2k + 1) of the given kinds, with positions and half-step spins.
-struct Batch {
-  PairTable table;
-  std::vector<Vec3> x, w;
-  std::vector<Lane> kind;
-};
-
-Batch make_batch(const ContactParams& p, const std::vector<Lane>& kinds, Rng& rng) {
-  Batch b;
-  b.kind = kinds;
-  b.table.resize(kinds.size());
-  for (std::size_t k = 0; k < kinds.size(); ++k) {
-    const Lane kind = kinds[k];
-    const Vec3 u = rng.unit_vector();
-    double delta = rng.uniform(-0.8, 2.5) * p.delta_c;  // overlap now [cm]
-    if (kind == Lane::Apart) delta = -0.05 * p.r;
-    if (kind == Lane::Forming) delta = 0.1 * p.delta_c;
-    if (kind == Lane::Breaking) delta = -1.01 * p.delta_c;
-    const Vec3 x1 = rng.uniform(-1e-3, 1e-3) * rng.unit_vector();
-    const Vec3 x2 = x1 - (2.0 * p.r - delta) * u;  // n_c = (x1 - x2)/d = u
-    b.x.push_back(x1);
-    b.x.push_back(x2);
-    // A spinning lane turns one of its monomers (alternately the first and the second) fast.
-    const double slow = 1e-5 / p.dt, fast = 0.02 / p.dt;
-    const bool spin = kind == Lane::Spinning;
-    b.w.push_back((spin && k % 2 == 0 ? fast : slow) * rng.unit_vector());
-    b.w.push_back((spin && k % 2 == 1 ? fast : slow) * rng.unit_vector());
-    PairState st{static_cast<std::uint32_t>(2 * k), static_cast<std::uint32_t>(2 * k + 1), 0, 0, p.s_touch,
-                 0, 0, 0, 0, {}, {}};
-    if (kind != Lane::Apart && kind != Lane::Forming) {
-      // In contact: the warm start is the root at a slightly different overlap (last step),
-      // the pointers are a little turned, the twist below its limit.
-      // A fast lane's root moved farther since the last step: its solve takes a third
-      // Halley iteration.
-      const double last = delta - (kind == Lane::Fast ? 0.05 : 0.003) * p.delta_c;
-      st.active = 1;
-      st.s = jkr::solve_s(last * p.inv_delta_c, 1.0, p.inv_cbrt6, p.s_break);
-      const double tilt = kind == Lane::Rolling ? 0.05 : 3e-4;
-      st.b1 = rotate(from_axis_angle(rng.unit_vector(), tilt), -u);
-      st.b2 = rotate(from_axis_angle(rng.unit_vector(), tilt), u);
-      st.phi = rng.uniform(-0.5, 0.5) * p.phi_crit;
-      st.energy = 1e-10;
-    }
-    b.table.store(k, st);
-    b.table.store_force(k, PairForce{{1e-3, 2e-3, 3e-3}, {1e-7, 0, 0}, {0, 1e-7, 0}});
-  }
-  return b;
-}
-
-/// a and b are the same number: the batch evaluates the same templated law (contact_law.hpp)
-/// as the scalar reference, expression by expression.
-void expect_same(double a, double b, const char* what, std::size_t k) {
-  EXPECT_EQ(a, b) << what << " of pair " << k << " (differs by " << a - b << ")";
-}
-
-TEST(PairBatch, AgreesWithTheScalarKernelAndHandsBackEveryEvent) {
-  using batch::kWidth;
-  for (const bool inelastic : {true, false}) {
-    const ContactParams p = quartz_params(inelastic);
-    Rng rng(11);
-    std::vector<Lane> kinds;
-    const Lane special[] = {Lane::Apart, Lane::Forming, Lane::Breaking, Lane::Rolling, Lane::Spinning, Lane::Fast};
-    for (std::size_t k = 0; k < 8 * kWidth; ++k) kinds.push_back(k % 3 == 2 ? special[(k / 3) % 6] : Lane::Regular);
-    const Batch original = make_batch(p, kinds, rng);
-    Batch fast = original;
-    std::size_t handed_back = 0, regular = 0;
-    for (std::size_t k0 = 0; k0 < kinds.size(); k0 += kWidth) {
-      const unsigned rest = batch::evaluate(p, fast.table, k0, fast.x.data(), fast.w.data());
-      for (std::size_t l = 0; l < kWidth; ++l) {
-        const std::size_t k = k0 + l;
-        const Lane kind = kinds[k];
-        const bool back = (rest >> l) & 1u;
-        handed_back += back;
-        // Every lane with an event, a slip or a large turn goes back; with every channel
-        // elastic a rolling tilt is no slip. Lanes with nothing to do and regular lanes stay.
-        const bool must_go_back = kind == Lane::Forming || kind == Lane::Breaking || kind == Lane::Spinning ||
-                                  (kind == Lane::Rolling && inelastic);
-        EXPECT_EQ(back, must_go_back) << "pair " << k << " kind " << static_cast<int>(kind);
-        const PairState before = original.table.load(k);
-        const PairState after = fast.table.load(k);
-        if (back || kind == Lane::Apart) {
-          // Untouched: the scalar path starts from the same state.
-          EXPECT_EQ(after.s, before.s);
-          EXPECT_EQ(after.b1, before.b1);
-          EXPECT_EQ(after.phi, before.phi);
-          EXPECT_EQ(fast.table.load_force(k).f, original.table.load_force(k).f);
-          continue;
-        }
-        ++regular;
-        PairState ref = before;
-        PairForce ref_f = original.table.load_force(k);
-        PairTally tally;
-        const Vec3 &x1 = original.x[ref.i], &x2 = original.x[ref.j];
-        evaluate_pair(p, ref, x1, x2, {}, {}, original.w[ref.i], original.w[ref.j], 2.4e-12, 3.5e-21, true, ref_f,
-                      tally);
-        EXPECT_EQ(tally.events(), 0u);
-        const PairForce got = fast.table.load_force(k);
-        expect_same(after.s, ref.s, "s", k);
-        expect_same(after.phi, ref.phi, "phi", k);
-        expect_same(after.energy, ref.energy, "energy", k);
-        expect_same(after.delta_prev, ref.delta_prev, "delta", k);
-        for (int c = 0; c < 3; ++c) {
-          expect_same(after.b1[c], ref.b1[c], "b1", k);
-          expect_same(after.b2[c], ref.b2[c], "b2", k);
-          expect_same(got.f[c], ref_f.f[c], "force", k);
-          expect_same(got.t1[c], ref_f.t1[c], "torque 1", k);
-          expect_same(got.t2[c], ref_f.t2[c], "torque 2", k);
-        }
-      }
-    }
-    EXPECT_GT(regular, kinds.size() / 2);  // the batch did most of the work
-    EXPECT_GT(handed_back, 0u);
-  }
-}
-
-}  // namespace batch_test
+// The batched kernel (pair_batch.hpp) against the scalar reference, lane by lane, as built
+// (GCC contracts a*b + c into FMAs differently in vector and scalar code: roundings apart).
+// test_pair_batch_bitwise.cpp runs the same check compiled without contraction, to the bit.
+TEST(PairBatch, AgreesWithTheScalarKernelAndHandsBackEveryEvent) { batch_test::check_pair_batch(1e-11); }

@@ -99,7 +99,7 @@ struct PairEnergy {
 // batch::V3) for the batched kernel (pair_batch.hpp), so a change of the physics is one edit
 // here or in the channel headers. Both paths evaluate the same expressions in the same order:
 // compiled without FMA contraction a lane's result is the scalar one to the bit
-// (tests/physics/test_kernels.cpp, PairBatch); the build lets GCC contract a*b + c, which it
+// (tests/physics/pair_batch_check.hpp, test_physics_bitwise); the build lets GCC contract a*b + c, which it
 // does differently in vector and scalar code, so there the two differ by roundings.
 
 /// The line of centres of a pair: d = |dx| (d2 = |dx|^2), 1/d, the overlap delta = 2r - d and

@@ -13,8 +13,8 @@
 /// large rotation in one step, a JKR solve that needs a third iteration -- is left untouched
 /// and reported in the returned bit mask; the caller evaluates those with evaluate_pair from
 /// the unchanged state. So the batch never decides physics on its own: it is a faster
-/// evaluation of the branch-free path, and tests/physics/test_kernels.cpp (PairBatch) checks that it
-/// gives evaluate_pair's numbers lane by lane, to the bit.
+/// evaluation of the branch-free path, and tests/physics/pair_batch_check.hpp checks that it
+/// gives evaluate_pair's numbers lane by lane (to the bit without FMA contraction).
 #include <cstddef>
 #include <cstdint>
 // GCC 12's AVX-512 intrinsics, inlined from <experimental/simd>, warn of a maybe-uninitialised
