@@ -25,33 +25,8 @@ using namespace sand::physics;
 ContactParams quartz_params(bool inelastic) {
   const Material m = Material::quartz();
   const DerivedConstants d = derive(m);
-  ContactParams p{};
-  p.r = m.radius;
-  p.R = d.reduced_radius;
-  p.make_dist2 = 4 * p.r * p.r;
-  p.break_dist2 = (2 * p.r + d.delta_c) * (2 * p.r + d.delta_c);
-  p.F_c = d.F_c;
-  p.delta_c = d.delta_c;
-  p.inv_delta_c = 1 / d.delta_c;
-  p.a0 = d.a0;
-  p.inv_cbrt6 = 1.0 / std::cbrt(6.0);
-  p.s_break = jkr::s_break();
-  p.s_touch = jkr::s_touch();
-  p.u_touch = jkr::energy_scaled(p.s_touch);
-  p.u_break = jkr::energy_scaled(p.s_break);
-  p.F_break = d.F_c * jkr::force_scaled(p.s_break);
-  p.k_r = d.k_r;
-  p.k_s = d.k_s;
-  p.k_t = d.k_t;
-  p.xi_crit = m.xi_crit;
-  p.zeta_crit = d.zeta_crit;
-  p.phi_crit = d.phi_crit;
-  p.dt = 1e-10;
-  p.inelastic = inelastic;
-  p.breaking = true;
-  return p;
+  return contact_params(m, d, d.k_r, d.k_s, d.k_t, 0.0, 1e-10, inelastic, true);
 }
-
 
 enum class Lane { Regular, Fast, Apart, Forming, Breaking, Rolling, Spinning };
 

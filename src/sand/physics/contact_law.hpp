@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "sand/core/material.hpp"
 #include "sand/core/quaternion.hpp"
 #include "sand/core/vec3.hpp"
 #include "sand/physics/damping.hpp"
@@ -58,6 +59,38 @@ struct ContactParams {
   bool inelastic;
   bool breaking;
 };
+
+/// The parameters for monomers of material m (derived constants d) with springs k_r, k_s, k_t
+/// (the material's, or stiffened), damping coefficient 2 E* t_vis (0: off) and time step dt.
+inline ContactParams contact_params(const Material& m, const DerivedConstants& d, double k_r, double k_s, double k_t,
+                                    double damp_coef, double dt, bool inelastic, bool breaking) {
+  ContactParams c{};
+  c.r = m.radius;
+  c.R = d.reduced_radius;
+  c.make_dist2 = 4.0 * c.r * c.r;
+  c.break_dist2 = (2.0 * c.r + d.delta_c) * (2.0 * c.r + d.delta_c);
+  c.F_c = d.F_c;
+  c.delta_c = d.delta_c;
+  c.inv_delta_c = 1.0 / d.delta_c;
+  c.a0 = d.a0;
+  c.inv_cbrt6 = 1.0 / std::cbrt(6.0);
+  c.s_break = jkr::s_break();
+  c.s_touch = jkr::s_touch();
+  c.u_touch = jkr::energy_scaled(c.s_touch);
+  c.u_break = jkr::energy_scaled(c.s_break);
+  c.F_break = d.F_c * jkr::force_scaled(c.s_break);
+  c.k_r = k_r;
+  c.k_s = k_s;
+  c.k_t = k_t;
+  c.xi_crit = m.xi_crit;
+  c.zeta_crit = d.zeta_crit;
+  c.phi_crit = d.phi_crit;
+  c.damp_coef = damp_coef;
+  c.dt = dt;
+  c.inelastic = inelastic;
+  c.breaking = breaking;
+  return c;
+}
 
 /// History of one candidate pair (i < j). `active` = in contact.
 struct PairState {

@@ -520,31 +520,8 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
   if (s.dt > dt_max)
     throw Error(fmt::format("engine: time step {:.4g} s exceeds the stability limit {:.4g} s (0.05 * 2 pi sqrt(m0/k_s))",
                             s.dt, dt_max));
-  ContactParams& c = s.cp;
-  c.r = material.radius;
-  c.R = d.reduced_radius;
-  c.make_dist2 = 4.0 * c.r * c.r;
-  c.break_dist2 = (2.0 * c.r + d.delta_c) * (2.0 * c.r + d.delta_c);
-  c.F_c = d.F_c;
-  c.delta_c = d.delta_c;
-  c.inv_delta_c = 1.0 / d.delta_c;
-  c.a0 = d.a0;
-  c.inv_cbrt6 = 1.0 / std::cbrt(6.0);
-  c.s_break = jkr::s_break();
-  c.s_touch = jkr::s_touch();
-  c.u_touch = jkr::energy_scaled(c.s_touch);
-  c.u_break = jkr::energy_scaled(c.s_break);
-  c.F_break = d.F_c * jkr::force_scaled(c.s_break);
-  c.k_r = d.k_r * options.rolling_modifier;
-  c.k_s = k_s;
-  c.k_t = d.k_t * options.twisting_modifier;
-  c.xi_crit = material.xi_crit;
-  c.zeta_crit = d.zeta_crit;
-  c.phi_crit = d.phi_crit;
-  c.damp_coef = 2.0 * d.e_star * options.viscoelastic_tvis;
-  c.dt = s.dt;
-  c.inelastic = options.inelastic;
-  c.breaking = options.breaking;
+  s.cp = contact_params(material, d, d.k_r * options.rolling_modifier, k_s, d.k_t * options.twisting_modifier,
+                        2.0 * d.e_star * options.viscoelastic_tvis, s.dt, options.inelastic, options.breaking);
   s.skin = 0.1 * material.radius;
   s.cutoff = 2.0 * material.radius + d.delta_c + s.skin;
 }
