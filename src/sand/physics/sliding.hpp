@@ -10,6 +10,7 @@
 /// part). Beyond |zeta| > zeta_crit (Wada et al. 2007): Delta zeta = (1 - zeta_crit/|zeta|) zeta,
 /// n1 <- n1 - alpha_1 Delta zeta/(2r), n2 <- n2 + alpha_2 Delta zeta/(2r), renormalised.
 #include "sand/core/vec3.hpp"
+#include "sand/physics/pointer_slip.hpp"
 
 namespace sand::physics::sliding {
 
@@ -21,33 +22,27 @@ namespace sand::physics::sliding {
   return 0.5 * k_s * r * r * norm2(dn_perp(n1, n2, nc));
 }
 
+/// Force on monomer 1 (monomer 2 gets the negative) and the torques, from the pointer geometry
+/// the composer has at hand: dnn = Delta n . n_c, dp = Delta n_perp, inv_d = 1/d. T, V: double
+/// and Vec3, or a SIMD lane pack and its 3-vector (pair_batch.hpp; contact_law.hpp calls it for
+/// both).
+template <class V>
 struct Result {
-  Vec3 force1;   // force on monomer 1 [dyn]
-  Vec3 torque1;  // [dyn cm]
-  Vec3 torque2;  // [dyn cm]
+  V force1;   // force on monomer 1 [dyn]
+  V torque1;  // [dyn cm]
+  V torque2;  // [dyn cm]
 };
-[[nodiscard]] inline Result forces(const Vec3& n1, const Vec3& n2, const Vec3& nc, double d, double r, double k_s) {
-  const Vec3 dn = n1 - n2;
-  const double dnn = dot(dn, nc);
-  const Vec3 p = dn - dnn * nc;
+template <class T, class V>
+[[nodiscard]] inline Result<V> forces(const V& n1, const V& n2, const T& dnn, const V& dp, const T& inv_d, double r,
+                                      double k_s) {
   const double kr2 = k_s * r * r;
-  return {(kr2 * dnn / d) * p, (-kr2) * cross(n1, p), kr2 * cross(n2, p)};
+  return {(kr2 * dnn * inv_d) * dp, (-kr2) * cross(n1, dp), kr2 * cross(n2, dp)};
 }
 
 /// Moves the pointers back so that |zeta| returns to zeta_crit if it exceeds it. Returns the
 /// excess |zeta| - zeta_crit before the correction (0 if none).
 inline double correct(Vec3& n1, Vec3& n2, const Vec3& nc, double r, double zeta_crit) {
-  const Vec3 zeta = r * dn_perp(n1, n2, nc);
-  const double z2 = norm2(zeta);
-  if (z2 <= zeta_crit * zeta_crit) return 0.0;
-  const double z = std::sqrt(z2);
-  const Vec3 dz = (1.0 - zeta_crit / z) * zeta;
-  const Vec3 u = dz / norm(dz);
-  const double c1 = dot(n1, u), c2 = dot(n2, u);
-  const double a1 = 1.0 / (1.0 - c1 * c1), a2 = 1.0 / (1.0 - c2 * c2);
-  n1 = normalized(n1 - (a1 / (2.0 * r)) * dz);
-  n2 = normalized(n2 + (a2 / (2.0 * r)) * dz);
-  return z - zeta_crit;
+  return pointer_slip::pull_back(n1, n2, r * dn_perp(n1, n2, nc), zeta_crit, 2.0 * r, -(2.0 * r));
 }
 
 }  // namespace sand::physics::sliding
