@@ -112,7 +112,6 @@ Collision collision_from_record(const nlohmann::json& r) {
   if (!std::isfinite(c.phi_ini)) {  // fall back to the nominal class value
     c.phi_ini = c.phi_label > 0 ? c.phi_label : NAN;
   }
-  if (!std::isfinite(c.phi_reference)) c.phi_reference = c.phi_ini;
   return c;
 }
 
@@ -190,8 +189,8 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
         m_g += mass;
         m_g1 += mass * mu;
         g.emplace_back(mu, mass);
-        if (std::isfinite(fr.phi) && std::isfinite(c.phi_reference) && c.phi_reference > 0) {
-          phi_g += mass * fr.phi / c.phi_reference;
+        if (const double div = c.phi_divisor(); std::isfinite(fr.phi) && std::isfinite(div) && div > 0) {
+          phi_g += mass * fr.phi / div;
           phi_w += mass;
         }
       } else {

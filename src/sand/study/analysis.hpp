@@ -29,6 +29,7 @@
 /// If no fragment exceeds a quarter of the total mass the largest fragment of each collision is
 /// taken as the Gaussian component, so that M_G and M_r stay defined (the seed's tables always
 /// carry one). All masses are in units of the monomer mass m0 unless "/ total mass".
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -66,7 +67,8 @@ struct Collision {
   /// N_small / N_large >= 0.1; below, the larger aggregate's own phi (the seed's local table is
   /// "the relative change in the geometrical filling factor for the target particle", and a
   /// monomer's phi_sigma of 1 would otherwise lower the ratio by ~1 % for nothing).
-  double phi_reference = 0;
+  double phi_reference = NAN;  // NaN: phi_ini
+  [[nodiscard]] double phi_divisor() const { return std::isfinite(phi_reference) && phi_reference > 0 ? phi_reference : phi_ini; }
   double e_over_n_ebr = 0, e_over_n_eroll = 0, e_over_nmu_ebr = 0;
   bool miss = false;         // classification "miss"
   bool settled = true;       // false: stopped at a time limit (the fragments are the state then)

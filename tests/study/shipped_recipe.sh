@@ -1,0 +1,67 @@
+#!/bin/bash
+# The shipped N = 1000 tables (data/recipe/sand-n1000) are the ones `sand analyse` makes from the
+# committed results (scripts/ship_recipe), line by line except the analysing program's own
+# version line; they load in `sand recipe`; the committed results parse with the expected counts.
+# Usage: shipped_recipe.sh SAND SOURCE_DIR
+set -euo pipefail
+SAND=$1
+SRC=$2
+DIR=$(mktemp -d)
+trap 'rm -rf "$DIR"' EXIT
+SHIPPED="$SRC/data/recipe/sand-n1000"
+RES="$SRC/data/studies/results"
+[[ -d "$SHIPPED" ]] || { echo "FAIL: $SHIPPED missing"; exit 1; }
+# The committed results parse (sand analyse reads every line) and hold what the docs say.
+"$SAND" analyse "$RES/seed-global-n1000.jsonl" --json > "$DIR/g.json"
+"$SAND" analyse "$RES/seed-local-n1000.jsonl" --json > "$DIR/l.json"
+/usr/bin/python3 - "$DIR/g.json" "$DIR/l.json" <<'PY'
+import json, sys
+g, l = (json.load(open(p)) for p in sys.argv[1:3])
+assert g["collisions"] >= 216 and g["duplicates"] == 0, (g["collisions"], g["duplicates"])
+assert len(g["points"]) == 36, len(g["points"])          # 4 classes x 9 velocities: every cell
+assert all(p["orientations_min"] >= 1 and len(p["b_values"]) == 6 for p in g["points"])
+assert l["collisions"] == 144 and len(l["points"]) == 24, (l["collisions"], len(l["points"]))
+assert all(p["orientations_min"] == 6 for p in l["points"])
+assert g["model"] == l["model"] == "first-contact-every", (g["model"], l["model"])
+PY
+SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "$RES/seed-global-n1000.jsonl" "$RES/seed-local-n1000.jsonl" > /dev/null
+n=0
+while IFS= read -r f; do
+  rel=${f#"$SHIPPED"/}
+  [[ -f "$DIR/fresh/$rel" ]] || { echo "FAIL: analyse does not make $rel"; exit 1; }
+  # Metadata lines equal (but the analysing program's version); numbers equal to 1e-9 relative
+  # (the last digits may differ between CPUs: -march=native contracts multiply-adds differently).
+  /usr/bin/python3 - "$f" "$DIR/fresh/$rel" "$rel" <<'PY' || exit 1
+import sys
+def lines(p):
+    return [l.rstrip("\n") for l in open(p) if not l.startswith("# program:")]
+a, b, rel = lines(sys.argv[1]), lines(sys.argv[2]), sys.argv[3]
+if len(a) != len(b):
+    sys.exit(f"FAIL: {rel}: {len(a)} lines shipped, {len(b)} made by analyse")
+for x, y in zip(a, b):
+    if x.startswith("#") or y.startswith("#"):
+        if x != y:
+            sys.exit(f"FAIL: {rel}: shipped '{x}' but analyse makes '{y}'")
+        continue
+    fx, fy = x.split(","), y.split(",")
+    if len(fx) != len(fy):
+        sys.exit(f"FAIL: {rel}: row '{x}' vs '{y}'")
+    for u, v in zip(fx, fy):
+        try:
+            du, dv = float(u), float(v)
+        except ValueError:
+            if u != v:
+                sys.exit(f"FAIL: {rel}: '{u}' vs '{v}'")
+            continue
+        if abs(du - dv) > 1e-9 * max(abs(du), abs(dv), 1e-300):
+            sys.exit(f"FAIL: {rel}: shipped {u}, analyse makes {v}")
+PY
+  n=$((n + 1))
+done < <(find "$SHIPPED" -name '*.csv' | sort)
+[[ $n -ge 7 ]] || { echo "FAIL: only $n shipped tables"; exit 1; }
+fresh=$(find "$DIR/fresh" -name '*.csv' | wc -l)
+[[ $fresh -eq $n ]] || { echo "FAIL: analyse makes $fresh tables, $n are shipped"; exit 1; }
+# The shipped tables drive the recipe.
+"$SAND" recipe --tables "$SHIPPED" --m1 2.4e-9 --m2 2.4e-9 --phi1 0.15 --phi2 0.15 --v 1m/s --json > "$DIR/r.json"
+/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r, r" "$DIR/r.json"
+echo "PASS: $n shipped tables equal analyse's output"
