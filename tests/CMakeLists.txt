@@ -32,6 +32,9 @@ sand_add_stage_tests(study sand::study)
 sand_add_stage_tests(recipe sand::recipe)
 sand_add_stage_tests(cli sand::core)
 
+# The fuzz targets, replayed briefly on their corpora (tests/fuzz/replay.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.cmake)
+
 # Tests that are not GoogleTest programs (pytest, mpirun, shell scripts) live in
 # tests/<stage>/extra.cmake, owned by that stage.
 foreach(stage core physics aggregate render collision study recipe cli python)
