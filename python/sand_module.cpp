@@ -332,7 +332,7 @@ py::dict sweep_py(const std::string& study_path, const std::string& out, int job
 py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& model, int bins_per_decade, int min_bins,
                     double split, const std::string& b_weights, const std::string& misses, const std::string& slope_fit,
                     bool allow_mixed_versions, const std::string& hdf5, int bootstrap, double interval_level,
-                    std::uint64_t bootstrap_seed) {
+                    std::uint64_t bootstrap_seed, bool phi_with_misses) {
   if (inputs.empty()) throw py::value_error("results: give at least one results file");
   if (bins_per_decade < 1 || bins_per_decade > 100)
     throw py::value_error(fmt::format("bins_per_decade must be in [1, 100], got {}", bins_per_decade));
@@ -358,6 +358,7 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.bootstrap = bootstrap;
   o.interval_level = interval_level;
   o.bootstrap_seed = bootstrap_seed;
+  o.phi_of_hits_only = !phi_with_misses;
   if (slope_fit == "likelihood")
     o.slope_fit = sand::study::SlopeFit::likelihood;
   else if (slope_fit == "bins")
@@ -544,7 +545,7 @@ naming the first invalid input.)");
   m.def("analyse", &analyse_py, py::arg("results"), py::arg("model"), py::arg("bins_per_decade"), py::arg("min_bins"),
         py::arg("split"), py::arg("b_weights"), py::arg("misses"), py::arg("slope_fit"),
         py::arg("allow_mixed_versions"), py::arg("hdf5"), py::arg("bootstrap"), py::arg("interval"),
-        py::arg("bootstrap_seed"));
+        py::arg("bootstrap_seed"), py::arg("phi_with_misses"));
   m.def("have_hdf5", &sand::study::have_hdf5, "whether this build writes HDF5 (analyse(..., hdf5=FILE))");
 
   auto recipe = m.def_submodule("recipe", "the collision recipe (also importable as sand.recipe)");

@@ -279,7 +279,8 @@ _POINT_ARRAYS = ("F_m_over_m0", "F", "b_values")
 
 def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_weights="midpoint",
             exclude_misses=False, slope_fit="likelihood", allow_mixed_versions=False, hdf5=None,
-            bootstrap=200, interval=0.68, bootstrap_seed=2009, misses="include"):
+            bootstrap=200, interval=0.68, bootstrap_seed=2009, misses="include",
+            phi_with_misses=False):
     """Impact-parameter averages, F(m), the seed's fits (`sand analyse RESULTS.jsonl --json`).
 
     results          a results file (JSON lines) or a list of them (merged without duplicates)
@@ -301,6 +302,7 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
                      0 = none; docs/study.md, "Uncertainties")
     interval         central share of the replicates each interval holds
     bootstrap_seed   seed of the bootstrap draws
+    phi_with_misses  count missed collisions in phi_ratio (default: over the hits only)
 
     Returns the CLI's JSON as a dict (program, inputs, collisions, duplicates, points, per_b),
     with each point's F_m_over_m0 (bin centres [m0]), F (mass fraction per ln m) and b_values as
@@ -316,7 +318,7 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
                       quantity(split, "dimensionless", "split"), b_weights, "exclude" if exclude_misses else misses, slope_fit,
                       bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5),
                       _count(bootstrap, "bootstrap", 0), quantity(interval, "dimensionless", "interval"),
-                      _count(bootstrap_seed, "bootstrap_seed", 0))
+                      _count(bootstrap_seed, "bootstrap_seed", 0), bool(phi_with_misses))
     for key, table in (("points", "table"), ("per_b", "table_per_b")):
         for p in j[key]:
             for k in _POINT_ARRAYS:

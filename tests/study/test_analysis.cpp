@@ -487,3 +487,18 @@ TEST(Analyse, TheLocalBranchMeasuresTheTargetsPhiAndCanDropMisses) {
   g2["classification"] = "miss";
   EXPECT_EQ(analyse({g1, g2}, drop).averaged[0].fit.collisions, 2u);
 }
+
+// phi_ratio is averaged over the collisions that touched; misses still count for the masses.
+TEST(Analyse, PhiRatioLeavesMissesOutUnlessAsked) {
+  json hit = record("h", 0.0, 0, {{100, 0.16}}), miss = record("m", 0.9, 0, {{50, 0.2}, {50, 0.2}});
+  miss["classification"] = "miss";
+  FitOptions o;
+  const Analysis a = analyse({hit, miss}, o);
+  ASSERT_EQ(a.averaged.size(), 1u);
+  EXPECT_NEAR(a.averaged[0].fit.phi_ratio, 0.8, 1e-14);  // 0.16 / 0.2, the hit alone
+  EXPECT_EQ(a.averaged[0].fit.collisions, 2u);           // the miss is in the masses
+  o.phi_of_hits_only = false;
+  const double w0 = 0.45 * 0.45, w1 = 1 - w0;            // rings [0, 0.45], [0.45, 1]
+  EXPECT_NEAR(analyse({hit, miss}, o).averaged[0].fit.phi_ratio, (w0 * 0.8 + w1 * 1.0) / (w0 + w1), 1e-14);
+  // In the local branch the pass-through stays in (TheLocalBranch... checks phi = 1 with it).
+}

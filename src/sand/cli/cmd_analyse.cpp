@@ -39,6 +39,7 @@ struct AnalyseArgs {
   int bins_per_decade = 5, min_bins = 3;
   bool exclude_misses = false;
   std::string misses = "include";
+  bool phi_with_misses = false;
   std::string model;               // "" = the results must hold one contact model
   bool allow_mixed_versions = false;
   std::string slope_fit = "likelihood";
@@ -126,6 +127,7 @@ void run(const AnalyseArgs& a) {
   else
     throw Error(fmt::format("--misses: expected include, exclude or exclude-local, got '{}'", a.misses));
   if (a.exclude_misses) o.misses = study::FitOptions::Misses::exclude;
+  o.phi_of_hits_only = !a.phi_with_misses;
   o.model = a.model;
   o.allow_mixed_versions = a.allow_mixed_versions;
   o.bootstrap = a.bootstrap;
@@ -242,6 +244,8 @@ void register_analyse(CLI::App& app) {
                   "collisions that missed: include (default: two unchanged aggregates), exclude (dropped, the "
                   "weights renormalised over the hits) or exclude-local (dropped where the mass ratio is < 0.1)");
   cmd->add_flag("--exclude-misses", a->exclude_misses, "the same as --misses exclude");
+  cmd->add_flag("--phi-with-misses", a->phi_with_misses,
+                "count missed collisions in phi_ratio (phi/phi_ini = 1); default: phi_ratio over the collisions that touched");
   cmd->callback([a] { run(*a); });
 }
 

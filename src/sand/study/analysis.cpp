@@ -189,7 +189,10 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
         m_g += mass;
         m_g1 += mass * mu;
         g.emplace_back(mu, mass);
-        if (const double div = c.phi_divisor(); std::isfinite(fr.phi) && std::isfinite(div) && div > 0) {
+        // A global miss restructures nothing: by default its aggregates are left out of phi (a
+        // local pass-through stays in: the target's phi unchanged is that outcome's answer).
+        const bool skip_phi = c.miss && o.phi_of_hits_only && c.mass_ratio >= FitOptions::kLocalMassRatio;
+        if (const double div = c.phi_divisor(); std::isfinite(fr.phi) && std::isfinite(div) && div > 0 && !skip_phi) {
           phi_g += mass * fr.phi / div;
           phi_w += mass;
         }
@@ -515,6 +518,7 @@ nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::
                         {"model", o.model},
                         {"slope_fit", o.slope_fit == SlopeFit::likelihood ? "likelihood" : "bins"},
                         {"allow_mixed_versions", o.allow_mixed_versions},
+                        {"phi_of_hits_only", o.phi_of_hits_only},
                         {"bootstrap", o.bootstrap},
                         {"interval_level", o.interval_level},
                         {"bootstrap_seed", o.bootstrap_seed}}},
@@ -549,10 +553,11 @@ nlohmann::json table_provenance(const nlohmann::json& j) {
           {"results", joined(in.value("results", nlohmann::json::array()), true)},
           {"collisions", std::to_string(j.value("collisions", 0))},
           {"seeds", "per collision in the results (task.seed, from the study's seed)"},
-          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses: {}",
+          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses: {}, phi_ratio {}",
                               in.value("split", 0.25), in.value("bins_per_decade", 5), in.value("min_bins", 3),
                               in.value("slope_fit", std::string()), in.value("b_weights", std::string()),
-                              in.value("misses", std::string("include")))},
+                              in.value("misses", std::string("include")),
+                              in.value("phi_of_hits_only", true) ? "over the hits" : "with the misses")},
           {"interval_level", in.value("interval_level", 0.68)},
           {"bootstrap", fmt::format("{} replicates, seed {}", in.value("bootstrap", 0),
                                     in.value("bootstrap_seed", std::uint64_t{0}))}};

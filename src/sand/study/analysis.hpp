@@ -108,6 +108,14 @@ struct FitOptions {
   [[nodiscard]] bool drops_misses(double mass_ratio) const {
     return misses == Misses::exclude || (misses == Misses::exclude_local && mass_ratio < kLocalMassRatio);
   }
+  /// phi_ratio over the collisions that touched (default): a miss leaves two unchanged
+  /// aggregates, which count for the masses (M_G, M_r) but say nothing about restructuring.
+  /// With them, the low-energy phi/phi_ini of fluffy classes, half of whose b-weight misses,
+  /// is pulled towards 1 (0.91-0.97 at N = 1000 against the seed's 0.82-0.87; without them
+  /// 0.78-0.92; docs/reproduction.md). false: misses count with phi/phi_ini = 1. Global branch
+  /// only: in the local branch a monomer that passes through leaves the target as it was, the
+  /// outcome the local phi table describes (and counts in ejected_mass, as the seed's does).
+  bool phi_of_hits_only = true;
   /// Below this mass ratio m_p/m_t a point belongs to the local branch (seed: "monomers onto
   /// aggregates of 1000 grains" against equal masses).
   static constexpr double kLocalMassRatio = 0.1;
