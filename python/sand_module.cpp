@@ -342,14 +342,7 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.bins_per_decade = bins_per_decade;
   o.min_bins = min_bins;
   o.split = split;
-  if (misses == "exclude-local")
-    o.misses = sand::study::FitOptions::Misses::exclude_local;
-  else if (misses == "include")
-    o.misses = sand::study::FitOptions::Misses::include;
-  else if (misses == "exclude")
-    o.misses = sand::study::FitOptions::Misses::exclude;
-  else
-    throw py::value_error("misses: expected 'include', 'exclude' or 'exclude-local', got '" + misses + "'");
+  o.misses = sand::study::parse_misses(misses, "misses");
   o.model = model;
   o.allow_mixed_versions = allow_mixed_versions;
   if (bootstrap < 0 || bootstrap > 100000) throw py::value_error(fmt::format("bootstrap must be in [0, 100000], got {}", bootstrap));
@@ -359,18 +352,8 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.interval_level = interval_level;
   o.bootstrap_seed = bootstrap_seed;
   o.phi_of_hits_only = !phi_with_misses;
-  if (slope_fit == "likelihood")
-    o.slope_fit = sand::study::SlopeFit::likelihood;
-  else if (slope_fit == "bins")
-    o.slope_fit = sand::study::SlopeFit::bins;
-  else
-    throw py::value_error("slope_fit: expected 'likelihood' or 'bins', got '" + slope_fit + "'");
-  if (b_weights == "midpoint")
-    o.b_scheme = sand::study::BWeights::midpoint;
-  else if (b_weights == "trapezoid")
-    o.b_scheme = sand::study::BWeights::trapezoid;
-  else
-    throw py::value_error("b_weights: expected 'midpoint' or 'trapezoid', got '" + b_weights + "'");
+  o.slope_fit = sand::study::parse_slope_fit(slope_fit, "slope_fit");
+  o.b_scheme = sand::study::parse_b_weights(b_weights, "b_weights");
   json j;
   {
     py::gil_scoped_release release;

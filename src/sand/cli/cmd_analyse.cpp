@@ -118,14 +118,7 @@ void run(const AnalyseArgs& a) {
   o.bins_per_decade = a.bins_per_decade;
   o.min_bins = a.min_bins;
   o.split = a.split;
-  if (a.misses == "exclude-local")
-    o.misses = study::FitOptions::Misses::exclude_local;
-  else if (a.misses == "include")
-    o.misses = study::FitOptions::Misses::include;
-  else if (a.misses == "exclude")
-    o.misses = study::FitOptions::Misses::exclude;
-  else
-    throw Error(fmt::format("--misses: expected include, exclude or exclude-local, got '{}'", a.misses));
+  o.misses = study::parse_misses(a.misses);
   if (a.exclude_misses) o.misses = study::FitOptions::Misses::exclude;
   o.phi_of_hits_only = !a.phi_with_misses;
   o.model = a.model;
@@ -133,18 +126,8 @@ void run(const AnalyseArgs& a) {
   o.bootstrap = a.bootstrap;
   o.interval_level = a.interval_level;
   o.bootstrap_seed = a.bootstrap_seed;
-  if (a.slope_fit == "likelihood")
-    o.slope_fit = study::SlopeFit::likelihood;
-  else if (a.slope_fit == "bins")
-    o.slope_fit = study::SlopeFit::bins;
-  else
-    throw Error(fmt::format("--slope-fit: expected likelihood or bins, got '{}'", a.slope_fit));
-  if (a.b_scheme == "midpoint")
-    o.b_scheme = study::BWeights::midpoint;
-  else if (a.b_scheme == "trapezoid")
-    o.b_scheme = study::BWeights::trapezoid;
-  else
-    throw Error(fmt::format("--b-weights: expected midpoint or trapezoid, got '{}'", a.b_scheme));
+  o.slope_fit = study::parse_slope_fit(a.slope_fit);
+  o.b_scheme = study::parse_b_weights(a.b_scheme);
   std::vector<nlohmann::json> records;
   std::string study_name;
   for (const auto& in : a.inputs) {

@@ -267,6 +267,29 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
   return f;
 }
 
+SlopeFit parse_slope_fit(std::string_view name, std::string_view what) {
+  if (name == "likelihood") return SlopeFit::likelihood;
+  if (name == "bins") return SlopeFit::bins;
+  throw Error(fmt::format("{}: expected likelihood or bins, got '{}'", what, name));
+}
+
+BWeights parse_b_weights(std::string_view name, std::string_view what) {
+  if (name == "midpoint") return BWeights::midpoint;
+  if (name == "trapezoid") return BWeights::trapezoid;
+  throw Error(fmt::format("{}: expected midpoint or trapezoid, got '{}'", what, name));
+}
+
+FitOptions::Misses parse_misses(std::string_view name, std::string_view what) {
+  if (name == "include") return FitOptions::Misses::include;
+  if (name == "exclude") return FitOptions::Misses::exclude;
+  if (name == "exclude-local") return FitOptions::Misses::exclude_local;
+  throw Error(fmt::format("{}: expected include, exclude or exclude-local, got '{}'", what, name));
+}
+
+const char* misses_name(FitOptions::Misses m) {
+  return m == FitOptions::Misses::include ? "include" : m == FitOptions::Misses::exclude ? "exclude" : "exclude-local";
+}
+
 double fit_quantity(const Fit& f, std::string_view q) {
   if (q == "q") return f.q;
   if (q == "M_r") return f.M_r;
@@ -512,9 +535,7 @@ nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::
                         {"min_bins", o.min_bins},
                         {"split", o.split},
                         {"b_weights", o.b_scheme == BWeights::midpoint ? "midpoint" : "trapezoid"},
-                        {"misses", o.misses == FitOptions::Misses::include   ? "include"
-                                   : o.misses == FitOptions::Misses::exclude ? "exclude"
-                                                                             : "exclude-local"},
+                        {"misses", misses_name(o.misses)},
                         {"model", o.model},
                         {"slope_fit", o.slope_fit == SlopeFit::likelihood ? "likelihood" : "bins"},
                         {"allow_mixed_versions", o.allow_mixed_versions},

@@ -132,6 +132,14 @@ struct FitOptions {
   std::uint64_t bootstrap_seed = 2009;    // replicates are reproducible for a seed
 };
 
+/// The names of the fit choices on the command line and in Python ("likelihood"/"bins",
+/// "midpoint"/"trapezoid", "include"/"exclude"/"exclude-local") and back; an unknown name throws
+/// sand::Error naming `what` (the option) and the choices.
+[[nodiscard]] SlopeFit parse_slope_fit(std::string_view name, std::string_view what = "--slope-fit");
+[[nodiscard]] BWeights parse_b_weights(std::string_view name, std::string_view what = "--b-weights");
+[[nodiscard]] FitOptions::Misses parse_misses(std::string_view name, std::string_view what = "--misses");
+[[nodiscard]] const char* misses_name(FitOptions::Misses m);
+
 /// Checks that a set of collisions may be averaged together and keeps those of the requested
 /// model: refuses (sand::Error, naming what differs and the values) fake-engine records mixed
 /// with real ones, several materials, several program versions (unless allowed) and several
