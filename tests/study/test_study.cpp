@@ -151,7 +151,7 @@ TEST(Study, ShippedStudyFilesParse) {
   for (const char* f : {"/data/studies/tiny.toml", "/data/studies/seed-global-reduced.toml", "/data/studies/fake.toml",
                         "/data/studies/seed-global-quick.toml", "/data/studies/seed-local-reduced.toml",
                         "/data/studies/calibration-n1000.toml", "/data/studies/seed-global-n1000.toml",
-                        "/data/studies/seed-local-n1000.toml", "/data/studies/seed-local-n1000-first.toml"}) {
+                        "/data/studies/seed-local-n1000.toml", "/data/studies/seed-local-n1000-phi-matched.toml"}) {
     const auto st = sand::study::load_study(std::string(SAND_SOURCE_DIR) + f);
     EXPECT_FALSE(expand(st).empty()) << f;
   }
