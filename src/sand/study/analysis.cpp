@@ -343,7 +343,8 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
   }
   p.bootstrap_replicates = o.bootstrap;
   const double tail = 0.5 * (1.0 - o.interval_level);
-  for (auto& [q, v] : draws) {
+  for (auto& entry : draws) {
+    std::vector<double>& v = entry.second;  // a named reference: clang 14 cannot capture bindings
     std::sort(v.begin(), v.end());
     // Linear interpolation between order statistics (the "type 7" quantile).
     auto quantile = [&](double u) {
@@ -352,7 +353,7 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
       const std::size_t hi = std::min(v.size() - 1, lo + 1);
       return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
     };
-    p.interval[q] = {quantile(tail), quantile(1.0 - tail)};
+    p.interval[entry.first] = {quantile(tail), quantile(1.0 - tail)};
   }
 }
 
