@@ -42,7 +42,14 @@ struct PairTable {
                      {b1[0][k], b1[1][k], b1[2][k]}, {b2[0][k], b2[1][k], b2[2][k]}};
   }
   void store(std::size_t k, const PairState& p) {
-    i[k] = p.i, j[k] = p.j, active[k] = p.active, event[k] = p.event;
+    i[k] = p.i, j[k] = p.j;
+    store_state(k, p);
+  }
+  /// Everything but the pair's monomers, which the pair loop never changes: it writes this, so
+  /// that another thread may read i and j (the slice bounds, find_remote) during the loop
+  /// without a data race (scripts/sanitize --tsan found the write of the unchanged values).
+  void store_state(std::size_t k, const PairState& p) {
+    active[k] = p.active, event[k] = p.event;
     s[k] = p.s, phi[k] = p.phi, delta_prev[k] = p.delta_prev, event_energy[k] = p.event_energy, energy[k] = p.energy;
     b1[0][k] = p.b1.x, b1[1][k] = p.b1.y, b1[2][k] = p.b1.z;
     b2[0][k] = p.b2.x, b2[1][k] = p.b2.y, b2[2][k] = p.b2.z;

@@ -266,7 +266,7 @@ int System::Impl::pair_loop(bool twist, int id, int count) {
     PairState st = tab.load(k);
     PairForce out = tab.load_force(k);
     evaluate_pair(p, st, xs[st.i], xs[st.j], vs[st.i], vs[st.j], ws[st.i], ws[st.j], m, inert, twist, out, tally);
-    tab.store(k, st);
+    tab.store_state(k, st);
     tab.store_force(k, out);
   };
   const Slice mine = chunk_slice(id, count);
