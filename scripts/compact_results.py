@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Shrinks a results file for the repository, in place: every record keeps all its keys, the ten
 largest fragments keep every field, the others keep only n, phi_sigma (4 significant digits)
-and from_projectile -- all that `sand analyse` and scripts/calibration.py read. The record says
-so in "compacted". A sweep resumes from a compacted file as from the original (ids unchanged).
+and from_projectile, and equal ones of those are listed once with their number in "count" --
+all that `sand analyse` and scripts/calibration.py read. The record says so in "compacted". A
+sweep resumes from a compacted file as from the original (ids unchanged); compacting twice
+changes nothing.
 
     /usr/bin/python3 scripts/compact_results.py data/studies/results/NAME.jsonl
 """
@@ -14,10 +16,18 @@ import sys
 def compact(record, keep=10):
     frags = record.get("fragments", [])
     out = frags[:keep]
+    groups = {}  # (n, phi_sigma, from_projectile) -> count, in first-seen (descending n) order
     for f in frags[keep:]:
-        out.append({"n": f["n"], "phi_sigma": float(f"{f['phi_sigma']:.4g}"), "from_projectile": f.get("from_projectile", 0)})
+        key = (f["n"], float(f"{f['phi_sigma']:.4g}"), f.get("from_projectile", 0))
+        groups[key] = groups.get(key, 0) + f.get("count", 1)
+    for (n, phi, origin), count in groups.items():
+        g = {"n": n, "phi_sigma": phi, "from_projectile": origin}
+        if count > 1:
+            g["count"] = count
+        out.append(g)
     record["fragments"] = out
-    record["compacted"] = f"fragments beyond the {keep} largest keep n, phi_sigma, from_projectile (scripts/compact_results.py)"
+    record["compacted"] = (f"fragments beyond the {keep} largest keep n, phi_sigma, from_projectile; equal ones "
+                           "listed once with their number in count (scripts/compact_results.py)")
     return record
 
 

@@ -502,3 +502,19 @@ TEST(Analyse, PhiRatioLeavesMissesOutUnlessAsked) {
   EXPECT_NEAR(analyse({hit, miss}, o).averaged[0].fit.phi_ratio, (w0 * 0.8 + w1 * 1.0) / (w0 + w1), 1e-14);
   // In the local branch the pass-through stays in (TheLocalBranch... checks phi = 1 with it).
 }
+
+// A compacted record lists equal small fragments once with "count" (scripts/compact_results.py):
+// the analysis must read it as that many fragments, and refuse a count that is not a whole >= 1.
+TEST(Analyse, FragmentCountsOfCompactedRecordsAreSeparateFragments) {
+  json listed = record("a", 0.0, 0, {{94, 0.2}, {2, 0.6}, {1, 1.0}, {1, 1.0}, {1, 1.0}, {1, 1.0}});
+  json counted = record("a", 0.0, 0, {{94, 0.2}, {2, 0.6}, {1, 1.0}});
+  counted["fragments"][2]["count"] = 4;
+  const Fit f1 = analyse({listed}, FitOptions{}).averaged.at(0).fit;
+  const Fit f2 = analyse({counted}, FitOptions{}).averaged.at(0).fit;
+  EXPECT_NEAR(f2.M_r, f1.M_r, 1e-14);
+  EXPECT_NEAR(f2.q, f1.q, 1e-12);
+  EXPECT_NEAR(f2.largest_fraction, f1.largest_fraction, 1e-14);
+  for (std::size_t k = 0; k < f1.F.size(); ++k) EXPECT_NEAR(f2.F[k], f1.F[k], 1e-14) << k;
+  counted["fragments"][2]["count"] = 0.5;
+  EXPECT_THROW((void)analyse({counted}, FitOptions{}), sand::Error);
+}

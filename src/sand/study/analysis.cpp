@@ -107,6 +107,11 @@ Collision collision_from_record(const nlohmann::json& r) {
     if (!std::isfinite(fr.x) && std::isfinite(m0)) fr.x = num_or(f, "mass", NAN) / m0;
     if (!(fr.x > 0)) throw Error(fmt::format("results record {}: a fragment without a monomer count n", c.id));
     fr.phi = num_or(f, "phi_sigma", NAN);
+    // A compacted record (scripts/compact_results.py) lists equal small fragments once, with
+    // their number in "count".
+    fr.weight = num_or(f, "count", 1.0);
+    if (!(fr.weight >= 1.0) || fr.weight != std::floor(fr.weight))
+      throw Error(fmt::format("results record {}: a fragment count must be a whole number >= 1", c.id));
     c.fragments.push_back(fr);
   }
   if (!std::isfinite(c.phi_ini)) {  // fall back to the nominal class value
