@@ -211,3 +211,29 @@ TEST(Structure, PhiSigmaOrdersAsPublished) {
   EXPECT_EQ(px.area_method, "pixel");
   EXPECT_LT(px.phi_sigma, sa::measure(g, {.orientations = 64}).phi_sigma);
 }
+
+TEST(ProjectedArea, HiddenDiscCullingChangesNoBit) {
+  // The culled sum skips discs whose circle lies under other discs all round; the arcs it skips
+  // would each add exactly nothing, so the area must equal the full computation to the bit, for
+  // dense aggregates (most discs hidden), fluffy ones (few) and a stack of coincident discs.
+  struct Case { const char* method; std::size_t n; double df; };
+  for (const Case c : {Case{"compact", 1500, 0}, Case{"pca", 3000, 0}, Case{"bam2", 1000, 0}, Case{"tpca", 2000, 2.5},
+                       Case{"tpca", 1000, 1.5}}) {
+    sa::GeneratorSpec spec;
+    spec.method = c.method;
+    spec.n = c.n;
+    spec.seed = 4;
+    if (c.df > 0) spec.df = c.df;
+    const sa::Aggregate g = sa::generate(spec);
+    for (const Vec3& d : sa::orientation_directions(12, 3)) {
+      const double culled = sa::projected_area_exact(g, d), full = sa::detail::projected_area_exact_unculled(g, d);
+      EXPECT_EQ(culled, full) << c.method << " n " << c.n;
+      EXPECT_GT(culled, 0.0);
+    }
+  }
+  sa::Aggregate stack;  // a column seen end on: every disc on top of the first
+  stack.monomer_radius = 1.0;
+  for (int k = 0; k < 40; ++k) stack.positions.push_back({0.3 * k, 0.0, 2.0 * k});
+  for (const Vec3& d : {Vec3{0, 0, 1}, Vec3{0.15, 0, 1}, Vec3{1, 1, 1}})
+    EXPECT_EQ(sa::projected_area_exact(stack, d), sa::detail::projected_area_exact_unculled(stack, d));
+}

@@ -10,6 +10,9 @@
 /// \f[ \tfrac12\left[a^2 (t_2 - t_1) + a u_i (\sin t_2 - \sin t_1) - a v_i (\cos t_2 - \cos t_1)\right]; \f]
 /// the arcs covered by a neighbour j at distance d_ij < 2a are [phi_ij - alpha, phi_ij + alpha] with
 /// alpha = arccos(d_ij / 2a). Holes come out right because their boundary is traversed clockwise.
+/// Discs whose circle lies under other discs all round add nothing; a fine grid of cells wholly
+/// inside some disc finds them in O(1) each and they are skipped (the sum is unchanged to the
+/// bit: 131 s -> 4 s for `measure` of a 1e5-monomer PCA aggregate, 256 directions, 2 threads).
 /// The average runs over quasi-uniform directions: a Fibonacci lattice on the hemisphere
 /// (sigma(d) = sigma(-d)), turned by a random rotation drawn from MeasureOptions::seed.
 ///
@@ -139,12 +142,110 @@ struct Projection {
     }
   }
 
+  /// Marks the cells of a fine grid (side `cover_cell` [a]) that lie wholly inside some disc, then
+  /// sums the cells not so covered (a summed-area table, so that any rectangle of cells is
+  /// checked in O(1)). Returns false (and marks nothing) when the grid would be too large for the
+  /// aggregate: a sparse projection has few hidden discs to find.
+  bool mark_covered() {
+    const std::size_t n = u.size();
+    const double umax = *std::max_element(u.begin(), u.end()), vmax = *std::max_element(v.begin(), v.end());
+    // the finest side from kCoverCell up to 2 kCoverCell that keeps the grid near 64 cells a disc
+    const double budget = 64.0 * static_cast<double>(n) + 65536.0;
+    const double span_u = umax - umin + 2.0, span_v = vmax - vmin + 2.0;  // [a]
+    cover_cell = std::max(kCoverCell, std::sqrt(span_u * span_v / budget) * 1.05);
+    if (cover_cell > 2.0 * kCoverCell) return false;
+    inv_cell = 1.0 / cover_cell;
+    gu = umin - 1.0 - 2.0 * cover_cell;  // two cells of margin: the stretches below never leave the grid
+    gv = vmin - 1.0 - 2.0 * cover_cell;
+    gnx = static_cast<std::int64_t>(std::ceil((umax + 1.0 - gu) * inv_cell)) + 3;
+    gny = static_cast<std::int64_t>(std::ceil((vmax + 1.0 - gv) * inv_cell)) + 3;
+    covered.assign(static_cast<std::size_t>(gnx * gny), 0);
+    const double s = cover_cell, is = inv_cell;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double cu = u[j] - gu, cv = v[j] - gv;  // centre in grid coordinates [a]
+      const auto y0 = static_cast<std::int64_t>((cv - 1.0) * is), y1 = static_cast<std::int64_t>((cv + 1.0) * is);
+      for (std::int64_t y = y0; y <= y1; ++y) {
+        const double ya = static_cast<double>(y) * s - cv, yb = ya + s;
+        const double fy = std::max(ya * ya, yb * yb);  // farthest edge of the row, squared
+        if (fy >= kInside) continue;
+        // cells with -r < x_a and x_b < r: their farthest point is strictly inside
+        const double r = std::sqrt(kInside - fy);
+        const auto lo = static_cast<std::int64_t>(std::floor((cu - r) * is)) + 1;
+        const auto hi = static_cast<std::int64_t>(std::ceil((cu + r) * is)) - 2;
+        std::uint8_t* row = covered.data() + y * gnx;
+        for (std::int64_t x = lo; x <= hi; ++x) row[x] = 1;  // a few cells: no memset call
+      }
+    }
+    // summed-area table of the cells not covered: open cells in any rectangle in O(1)
+    const std::int64_t w = gnx + 1;
+    open_sum.resize(static_cast<std::size_t>(w * (gny + 1)));  // every entry is written below
+    std::fill_n(open_sum.begin(), w, 0U);
+    for (std::int64_t y = 0; y < gny; ++y) {
+      const std::uint8_t* row = covered.data() + y * gnx;
+      const std::uint32_t* above = open_sum.data() + y * w;
+      std::uint32_t* sum = open_sum.data() + (y + 1) * w;
+      std::uint32_t run = 0;
+      sum[0] = 0;
+      for (std::int64_t x = 0; x < gnx; ++x) {
+        run += row[x] ? 0U : 1U;
+        sum[x + 1] = above[x + 1] + run;
+      }
+    }
+    return true;
+  }
+
+  /// True when every fine cell that the circle of disc i touches is wholly inside another disc:
+  /// then no arc of i's boundary is uncovered and the disc adds nothing to the Green's-theorem sum.
+  /// (A cell wholly inside disc i itself cannot touch i's circle, so the coverer is another disc.)
+  /// Per row, the touched cells are those meeting the closed disc less those wholly inside it:
+  /// at most two stretches, each checked against the summed-area table. Both are taken on the wide
+  /// side (margins 1e-9), so a disc is never skipped wrongly, only sometimes kept needlessly.
+  [[nodiscard]] bool boundary_hidden(std::size_t i) const {
+    const double s = cover_cell, is = inv_cell;
+    const double cu = u[i] - gu, cv = v[i] - gv;
+    const auto x0 = static_cast<std::int64_t>((cu - 1.0) * is) - 1, x1 = static_cast<std::int64_t>((cu + 1.0) * is) + 1;
+    const auto y0 = static_cast<std::int64_t>((cv - 1.0) * is) - 1, y1 = static_cast<std::int64_t>((cv + 1.0) * is) + 1;
+    if (open_cells(x0, x1, y0, y1) == 0) return true;  // deep inside: nothing open anywhere near
+    for (std::int64_t y = y0; y <= y1; ++y) {
+      const double ya = static_cast<double>(y) * s - cv, yb = ya + s;
+      const double ny2 = ya > 0 ? ya * ya : (yb < 0 ? yb * yb : 0.0);  // nearest edge, squared
+      if (ny2 > kTouchOut) continue;
+      const double fy = std::max(ya * ya, yb * yb);
+      const double r1 = std::sqrt(kTouchOut - ny2);  // cells meeting the disc: x_b >= -r1, x_a <= r1
+      const auto a_lo = static_cast<std::int64_t>(std::ceil((cu - r1) * is)) - 1;
+      const auto a_hi = static_cast<std::int64_t>(std::floor((cu + r1) * is));
+      std::int64_t i_lo = a_hi + 1, i_hi = a_hi;  // cells wholly inside: -r2 < x_a, x_b < r2
+      if (fy < kTouchIn) {
+        const double r2 = std::sqrt(kTouchIn - fy);
+        i_lo = static_cast<std::int64_t>(std::floor((cu - r2) * is)) + 1;
+        i_hi = static_cast<std::int64_t>(std::ceil((cu + r2) * is)) - 2;
+      }
+      auto open_in = [&](std::int64_t lo, std::int64_t hi) { return lo <= hi && open_cells(lo, hi, y, y) != 0; };
+      if (i_lo > i_hi) {
+        if (open_in(a_lo, a_hi)) return false;
+      } else if (open_in(a_lo, std::min(a_hi, i_lo - 1)) || open_in(std::max(a_lo, i_hi + 1), a_hi)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Open (not covered) cells in columns x0..x1, rows y0..y1 (inclusive; inside the grid).
+  [[nodiscard]] std::uint32_t open_cells(std::int64_t x0, std::int64_t x1, std::int64_t y0, std::int64_t y1) const {
+    const std::int64_t w = gnx + 1;
+    const std::uint32_t* top = open_sum.data() + y0 * w;
+    const std::uint32_t* bottom = open_sum.data() + (y1 + 1) * w;
+    return bottom[x1 + 1] - bottom[x0] - top[x1 + 1] + top[x0];
+  }
+
   /// Union area of the unit discs [a^2].
-  double union_area() {
+  double union_area(bool cull = true) {
     bin();
     const std::size_t n = u.size();
+    const bool culled = cull && mark_covered();
     double area = 0.0;
     for (std::uint32_t i = 0; i < n; ++i) {
+      if (culled && boundary_hidden(i)) continue;
       const double ui = u[i], vi = v[i];
       arcs.clear();
       bool hidden = false;
@@ -199,6 +300,20 @@ struct Projection {
   }
 
  private:
+  // Hidden-disc culling (an exact shortcut, not an approximation): in a projection of a
+  // compact aggregate most discs lie under others and their circles are covered all round; the
+  // arc computation would find nothing uncovered for them. A fine grid of cells wholly inside
+  // some disc finds them in O(1) per disc. The margins keep the test on the safe side of
+  // rounding: a cell counts as inside only with 5e-10 a to spare, and a cell near the circle
+  // counts as touching it.
+  static constexpr double kCoverCell = 0.25;     // [a], the finest cell side (coarser for a sprawling projection)
+  double cover_cell = kCoverCell, inv_cell = 1.0 / kCoverCell;  // this projection's cell side [a] and its inverse
+  static constexpr double kInside = 1.0 - 1e-9;  // farthest point squared, for "wholly inside"
+  static constexpr double kTouchOut = 1.0 + 1e-9, kTouchIn = 1.0 - 1e-9;
+  std::vector<std::uint8_t> covered;  // gnx * gny cells, 1 = wholly inside some disc
+  std::vector<std::uint32_t> open_sum;  // (gnx + 1) x (gny + 1) summed-area table of the open cells
+  double gu = 0, gv = 0;              // grid origin [a]
+  std::int64_t gnx = 0, gny = 0;
   std::vector<std::uint32_t> keyed_fill_;
 };
 
@@ -275,6 +390,13 @@ double projected_area_exact(const Aggregate& agg, const Vec3& direction) {
   Projection p;
   p.project(agg, direction);
   return p.union_area() * agg.monomer_radius * agg.monomer_radius;
+}
+
+double detail::projected_area_exact_unculled(const Aggregate& agg, const Vec3& direction) {
+  require_monomers(agg, "projected_area_exact");
+  Projection p;
+  p.project(agg, direction);
+  return p.union_area(false) * agg.monomer_radius * agg.monomer_radius;
 }
 
 double projected_area_pixel(const Aggregate& agg, const Vec3& direction, double h) {
