@@ -1,7 +1,9 @@
 // Unit tests of the fragment analysis, classification and set-up geometry (no engine run).
 #include <gtest/gtest.h>
 
+
 #include <cmath>
+#include <limits>
 
 #include "sand/collision/classify.hpp"
 #include "sand/collision/fragments.hpp"
@@ -9,6 +11,7 @@
 #include "sand/collision/source_spec.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/quaternion.hpp"
+#include "sand/core/rng.hpp"
 
 using namespace sand;
 using namespace sand::collision;
@@ -162,6 +165,25 @@ TEST(SetUpGeometry, ChainsHeadOnTouchAtTheirTips) {
   const double r = 1.0;
   const std::vector<Vec3> chain{{-2, 0, 0}, {0, 0, 0}, {2, 0, 0}};
   EXPECT_NEAR(touching_separation(chain, chain, 0.0, r), 6.0, 1e-14);
+}
+
+TEST(SetUpGeometry, GridSearchEqualsEveryPairForRandomClouds) {
+  // The O(N) search must return the very maximum that the all-pairs loop finds.
+  const double r = 1.0;
+  sand::Rng rng(31);
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<Vec3> p, t;
+    for (int k = 0; k < 300; ++k) p.push_back({rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9)});
+    for (int k = 0; k < 400; ++k) t.push_back({rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-12, 12)});
+    const double b = rng.uniform(-15, 15);
+    double brute = -std::numeric_limits<double>::infinity();
+    for (const auto& a : p)
+      for (const auto& c : t) {
+        const double dy = a.y + b - c.y, dz = a.z - c.z;
+        if (dy * dy + dz * dz < 4.0 * r * r) brute = std::max(brute, std::sqrt(4.0 * r * r - dy * dy - dz * dz) + a.x - c.x);
+      }
+    EXPECT_EQ(touching_separation(p, t, b, r), std::isfinite(brute) ? brute : -1.0) << "trial " << trial;
+  }
 }
 
 TEST(SourceSpec, ParsesGeneratorSpecs) {

@@ -142,6 +142,8 @@ struct RunOutcome {
   std::string reason;
   bool touched = false;
   std::size_t pairs_meeting_later = 0;  // large-fragment pairs that can meet only after the time limit
+  double step_seconds = 0;              // wall time inside System::run (the stepping itself) [s]
+  double run_seconds = 0;               // wall time of the whole run, steps, checks and frames [s]
 };
 
 /// Steps the system until the outcome has settled (docs/collision.md, "Settling"), the aggregates
@@ -158,6 +160,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
   std::vector<FragmentMotion> motion;
   const std::size_t n1 = set.n1, n2 = set.n2, n = n1 + n2;
   const double dt = sys.dt();
+  const double run_start = wall_seconds();
   if (!set.will_touch) {
     settle_reason = "miss: the straight-line paths never bring two monomers into contact";
   } else {
@@ -196,7 +199,9 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
       for (std::uint64_t k = 0; k < check_every;) {
         std::uint64_t block = check_every - k;
         if (frames.is_open()) block = std::min(block, frame_every - sys.step_count() % frame_every);
+        const double s0 = wall_seconds();
         sys.run(block);
+        res.step_seconds += wall_seconds() - s0;
         k += block;
         if (frames.is_open() && sys.step_count() % frame_every == 0) write_frame(frames, sys, labels, n1);
       }
@@ -273,6 +278,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
       }
     }
   }
+  res.run_seconds = wall_seconds() - run_start;
   return res;
 }
 
@@ -419,7 +425,9 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   const bool touched = run.touched;
   const std::string& settle_reason = run.reason;
   const std::size_t pairs_meeting_later = run.pairs_meeting_later;
+  const double final_start = wall_seconds();
   const FragmentTable table = final_fragments(sys, spec, set, dc, hooks, touched, frames);
+  const double final_seconds = wall_seconds() - final_start;
   const std::vector<int>& labels = table.labels;
   const std::vector<std::size_t>& sizes = table.sizes;
 
@@ -461,12 +469,27 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   }
   out["conservation"] = {{"momentum_drift", norm(p1 - p0) / momentum_scale},
                          {"angular_momentum_drift", norm(l1 - l0) / (momentum_scale * std::max(r_sum, 1e-30))}};
+  double pictures_seconds = 0;
+  if (!spec.pictures_prefix.empty()) {
+    const double p0w = wall_seconds();
+    write_pictures(spec, set, sys, labels);
+    pictures_seconds = wall_seconds() - p0w;
+  }
   const double wall = wall_seconds();
+  // Where the wall time went: set-up (loading, measures, placement), relaxation, the steps
+  // themselves, the settling checks between them (fragments, phi, frames), the final fragment
+  // table (their measures) and the pictures; the record's own writing comes after this.
   out["timing"] = {{"wall_seconds", wall},
+                   {"set_up_seconds", set.prepare_seconds},
+                   {"relax_seconds", set.relax_seconds},
+                   {"step_seconds", run.step_seconds},
+                   {"settle_check_seconds", run.run_seconds - run.step_seconds},
+                   {"final_fragments_seconds", final_seconds},
+                   {"pictures_seconds", pictures_seconds},
                    {"relax_steps", set.relax_steps},
                    {"monomer_steps_per_second",
-                    wall > 0 ? static_cast<double>(n) * static_cast<double>(sys.step_count()) / wall : 0.0}};
-  if (!spec.pictures_prefix.empty()) write_pictures(spec, set, sys, labels);
+                    wall > 0 ? static_cast<double>(n) * static_cast<double>(sys.step_count()) / wall : 0.0},
+                   {"units", "s"}};
   return out;
 }
 

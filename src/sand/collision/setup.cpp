@@ -1,6 +1,7 @@
 #include "sand/collision/setup.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "sand/aggregate/contacts.hpp"
 #include "sand/aggregate/generate.hpp"
 #include "sand/collision/fragments.hpp"
+#include "sand/core/cell_grid.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/quaternion.hpp"
 #include "sand/core/rng.hpp"
@@ -78,21 +80,31 @@ aggregate::Aggregate load_source(const AggregateSource& source, const Material& 
 
 double touching_separation(std::span<const Vec3> projectile, std::span<const Vec3> target, double b, double radius) {
   // Pair (i, j) first touches when the x-distance of the centres has shrunk to
-  // sqrt((2r)^2 - d_perp^2); the aggregates touch at the largest such separation.
+  // sqrt((2r)^2 - d_perp^2); the aggregates touch at the largest such separation. Only pairs
+  // closer than 2r across the line of flight count: a grid of the target's (y, z) finds them
+  // in O(N) (the maximum is the same whatever the order of the pairs).
   const double contact2 = 4.0 * radius * radius;
+  CellGrid across(2.0 * radius);
+  across.reserve(target.size());
+  for (std::uint32_t j = 0; j < target.size(); ++j) across.insert(j, Vec3{0.0, target[j].y, target[j].z});
   double best = -std::numeric_limits<double>::infinity();
   for (const auto& p : projectile) {
-    for (const auto& t : target) {
+    across.for_each_near(Vec3{0.0, p.y + b, p.z}, [&](std::uint32_t j) {
+      const Vec3& t = target[j];
       const double dy = p.y + b - t.y, dz = p.z - t.z;
       const double perp2 = dy * dy + dz * dz;
-      if (perp2 >= contact2) continue;
+      if (perp2 >= contact2) return;
       best = std::max(best, std::sqrt(contact2 - perp2) + p.x - t.x);
-    }
+    });
   }
   return std::isfinite(best) ? best : -1.0;
 }
 
 SetUp set_up(const CollisionSpec& spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   SetUp set;
   const Material& mat = spec.material;
   const DerivedConstants dc = derive(mat);
@@ -141,6 +153,8 @@ SetUp set_up(const CollisionSpec& spec) {
   for (const auto& p : pa) set.start_positions.push_back(p + c1);
   for (const auto& p : pb) set.start_positions.push_back(p + c2);
 
+  set.prepare_seconds = since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   set.system = std::make_unique<physics::System>(mat, spec.engine);
   physics::System& sys = *set.system;
   sys.reserve(set.start_positions.size());
@@ -170,6 +184,7 @@ SetUp set_up(const CollisionSpec& spec) {
     sys.set_angular_velocity(i, Vec3{});
   }
   sys.reset_dissipation_counters();
+  set.relax_seconds = since(t1);
   return set;
 }
 

@@ -29,6 +29,8 @@ struct SetUp {
   ShapeSummary touching_shape;  // the two aggregates placed at first touch
   std::uint64_t relax_steps = 0;
   double relax_time = 0;        // [s]
+  double prepare_seconds = 0;   // wall time: loading, measures, orientation and placement [s]
+  double relax_seconds = 0;     // wall time: bonding the touching pairs and the relaxation [s]
   std::size_t measure_orientations = 128;
 };
 
