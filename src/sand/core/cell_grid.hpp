@@ -77,6 +77,24 @@ class CellGrid {
         }
   }
 
+  /// The integer coordinate of the cell holding coordinate v (the same for every axis): a
+  /// monomer at p is stored in cell (cell_index(p.x), cell_index(p.y), cell_index(p.z)).
+  [[nodiscard]] std::int64_t cell_index(double v) const { return cell_of(v); }
+
+  /// Calls f(index) for every stored monomer in the one cell (ix, iy, iz), in insertion order:
+  /// for callers that choose their own cells (the ballistic generator walks a ray's tube).
+  template <class F>
+  void for_each_in_cell(std::int64_t ix, std::int64_t iy, std::int64_t iz, F&& f) const {
+    if (cells_ == 0) return;
+    const Slot& c = slots_[slot(slots_.data(), slots_.size() - 1, key_of(ix, iy, iz))];
+    if (c.key == kEmpty) return;
+    const Block* blocks = blocks_.data();
+    for (std::uint32_t b = c.head; b != kEnd; b = blocks[b].next) {
+      const Block& bl = blocks[b];
+      for (std::uint32_t k = 0; k < bl.count; ++k) f(bl.index[k]);
+    }
+  }
+
  private:
   static constexpr std::uint64_t kEmpty = ~0ULL;
   static constexpr std::uint32_t kEnd = ~0U;
