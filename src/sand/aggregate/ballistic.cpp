@@ -17,7 +17,23 @@
 /// Where no such position exists the monomer stays with the contacts it has (a lone tip monomer
 /// offers no second contact). Obstacles along the rolling path are not tested, only the final
 /// position (a simplification of SDJ 2008; see docs/aggregates.md).
+///
+/// Cost: the first hit is found by walking the cells of a second, coarser CellGrid along the
+/// trajectory's tube of radius 2a (Cluster::hit), so a trajectory, hit or miss, costs
+/// O(its length / cell) instead of O(N); R_max comes from a short list of the outermost
+/// monomers (FarthestTracker). Both give exactly what the O(N) loops gave (the same monomer,
+/// the same t to the bit, the lowest index on an exact tie; the same R_max): aggregates made
+/// from a seed are the same as before. The loops stay, as ballistic_pca(..., brute_force =
+/// true), the reference that tests/aggregate/test_generators.cpp compares to.
+///
+/// The helpers that the fast path added are kept out of line ([[gnu::noinline]]): -march=native
+/// lets GCC fuse a*b + c into an FMA, and which products it fuses in roll_to_second/third
+/// depends on how they are inlined into ballistic_pca. Out of line, the helpers leave that
+/// function as it was compiled before, and BAM2 agrees to the last bit (inlined, 13 of 22
+/// BAM2 aggregates compared had a coordinate one ulp off).
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -31,15 +47,45 @@ namespace sand::aggregate::detail {
 namespace {
 
 constexpr std::size_t kMaxTrajectories = 10'000'000;
+constexpr double kCell = 2.0;  // the cluster grid's cell edge (units of a): one contact distance
+/// The cell edge of the second grid, the one the hit search walks (units of a). Coarser than
+/// the contact grid: a trajectory then reads fewer cells (each a hash look-up) for a few more
+/// monomers tried; N = 1e5 BPCA took 1.4 s with the contact grid (edge 2), 0.65 s with 6 or 8.
+constexpr double kRayCell = 6.0;
+/// Slack on every geometric bound of the fast searches below (units of a). Rounding is ~1e-13
+/// here; the slack only makes them look at a little more, it never changes what they find.
+constexpr double kSlack = 1e-6;
+
+/// Where the path o + t d (d a unit vector) of an arriving centre first comes within 2a of the
+/// monomer at p: sets t and returns true, or returns false where the path passes farther. The
+/// one formula of both hit searches (see the file comment), so that they give the same bits.
+inline bool contact_t(const Vec3& p, const Vec3& o, const Vec3& d, double& t) {
+  const Vec3 w = p - o;
+  const double b = dot(w, d);
+  const double q = norm2(w) - b * b;
+  if (q >= 4.0) return false;
+  t = b - std::sqrt(4.0 - q);
+  return true;
+}
+
+/// The first monomer hit: the smallest t, and on an exact tie the lowest index.
+inline void take_if_first(std::uint32_t i, double t, double& best_t, std::uint32_t& bi) {
+  if (t < best_t || (t == best_t && i < bi)) {
+    best_t = t;
+    bi = i;
+  }
+}
 
 struct Cluster {
   std::vector<Vec3> pos;
-  CellGrid grid{2.0};
+  CellGrid grid{kCell};
+  CellGrid ray_grid{kRayCell};  // the same monomers, for hit()
   Vec3 sum{};
   double clear2 = std::pow(2.0 * (1.0 + kClearance), 2);
 
   void add(const Vec3& p) {
     grid.insert(static_cast<std::uint32_t>(pos.size()), p);
+    ray_grid.insert(static_cast<std::uint32_t>(pos.size()), p);
     pos.push_back(p);
     sum += p;
   }
@@ -50,6 +96,128 @@ struct Cluster {
       if (j != a && j != b && j != c && norm2(x - pos[j]) < clear2) ok = false;
     });
     return ok;
+  }
+
+  /// The first monomer hit by the path o + t d (d a unit vector), every monomer tried in index
+  /// order: O(N). The reference that hit() must reproduce (the loop of the original code).
+  [[gnu::noinline]] void hit_brute(const Vec3& o, const Vec3& d, double& best_t, std::uint32_t& bi) const {
+    for (std::uint32_t i = 0; i < pos.size(); ++i) {
+      double t;
+      if (contact_t(pos[i], o, d, t) && t < best_t) {
+        best_t = t;
+        bi = i;
+      }
+    }
+  }
+
+  /// The same first hit from the grid, for a path from outside the ball (c, rmax + 2) that
+  /// holds every monomer centre: only the cells of the path's tube of radius 2a are read, in
+  /// slabs one cell thick across the axis A along which d runs fastest, in the order the path
+  /// crosses them, up to the first slab that cannot hold a t below the best one found. Cost
+  /// O(path length / cell) for a miss, whatever N.
+  ///
+  /// A monomer p in the tube has its foot r(b) = o + b d, b = (p - o).d, within 2a of p, so
+  /// |r(b)_A - p_A| <= 2a sqrt(1 - d_A^2) (a vector normal to d has at most that share along A),
+  /// t = b - sqrt(4a^2 - q) >= b - 2a, and |r(b) - c| < rmax + 2a. In the plane x_A = s the tube
+  /// is an ellipse about the path's point L(s), of half-width 2a sqrt(d_A^2 + d_E^2) / |d_A|
+  /// along each other axis E.
+  [[gnu::noinline]] void hit(const Vec3& o, const Vec3& d, const Vec3& c, double rmax, double& best_t, std::uint32_t& bi) const {
+    const double ad[3] = {std::abs(d.x), std::abs(d.y), std::abs(d.z)};
+    const int A = ad[0] >= ad[1] && ad[0] >= ad[2] ? 0 : (ad[1] >= ad[2] ? 1 : 2);
+    const int E = (A + 1) % 3, F = (A + 2) % 3;
+    const double dA = d[A], dE = d[E], dF = d[F];
+    const double oA = o[A], oE = o[E], oF = o[F];
+    // the part of the path within rmax + 2a of c
+    const Vec3 oc = o - c;
+    const double tc = -dot(oc, d);
+    const double R = rmax + 2.0 + kSlack;
+    const double h2 = norm2(oc) - tc * tc;
+    if (!(h2 < R * R)) return;
+    const double hw = std::sqrt(R * R - h2);
+    const double sA = 2.0 * std::sqrt(std::max(0.0, 1.0 - dA * dA)) + kSlack;  // |r(b)_A - p_A| bound
+    const double s0 = oA + (tc - hw) * dA, s1 = oA + (tc + hw) * dA;
+    const double lo = std::max(std::min(s0, s1) - sA, c[A] - rmax - kSlack);
+    const double hi = std::min(std::max(s0, s1) + sA, c[A] + rmax + kSlack);
+    if (!(lo <= hi)) return;
+    const std::int64_t k_lo = ray_grid.cell_index(lo), k_hi = ray_grid.cell_index(hi);
+    const std::int64_t step = dA > 0 ? 1 : -1;
+    const double gE = dE / dA, gF = dF / dA;  // the path's slope along E, F per unit along A
+    const double wE = 2.0 * std::sqrt(dA * dA + dE * dE) / ad[A] + kSlack;
+    const double wF = 2.0 * std::sqrt(dA * dA + dF * dF) / ad[A] + kSlack;
+    std::int64_t ijk[3];
+    const auto visit = [&](std::uint32_t i) {
+      double t;
+      if (contact_t(pos[i], o, d, t)) take_if_first(i, t, best_t, bi);
+    };
+    for (std::int64_t k = step > 0 ? k_lo : k_hi; step > 0 ? k <= k_hi : k >= k_lo; k += step) {
+      const double a0 = kRayCell * static_cast<double>(k), a1 = a0 + kRayCell;  // the slab's faces
+      // every monomer here and in the slabs after it has t >= (near face -+ sA - oA) / dA - 2a
+      const double b_min = ((step > 0 ? a0 - sA : a1 + sA) - oA) / dA;
+      if (b_min - 2.0 - kSlack > best_t) break;
+      const double e0 = oE + (a0 - oA) * gE, e1 = oE + (a1 - oA) * gE;
+      const double f0 = oF + (a0 - oA) * gF, f1 = oF + (a1 - oA) * gF;
+      const std::int64_t je_lo = ray_grid.cell_index(std::min(e0, e1) - wE), je_hi = ray_grid.cell_index(std::max(e0, e1) + wE);
+      const std::int64_t jf_lo = ray_grid.cell_index(std::min(f0, f1) - wF), jf_hi = ray_grid.cell_index(std::max(f0, f1) + wF);
+      ijk[A] = k;
+      for (std::int64_t je = je_lo; je <= je_hi; ++je) {
+        ijk[E] = je;
+        for (std::int64_t jf = jf_lo; jf <= jf_hi; ++jf) {
+          ijk[F] = jf;
+          ray_grid.for_each_in_cell(ijk[0], ijk[1], ijk[2], visit);
+        }
+      }
+    }
+  }
+};
+
+/// R_max^2 = max_i |p_i - c|^2 over every monomer, to the bit, for a centre of mass c that moves
+/// a little with each addition, from a short list of candidates instead of all N. At a rebuild
+/// (reference centre c0 = c) every r_i = |p_i - c0| is computed, R0 = max r_i, and a monomer
+/// is a candidate while r_i >= R0 - 2B (later arrivals too, R0 raised by them). While
+/// |c - c0| <= B, a non-candidate has |p_i - c| < R0 - B and the farthest from c0 has
+/// |p_j - c| >= R0 - B, so the exact maximum over the candidates is the maximum over all.
+struct FarthestTracker {
+  static constexpr double kB = 1.0;  // drift of c allowed between rebuilds (units of a)
+  Vec3 c0{};
+  double r0 = -1;  // max |p_i - c0|; < 0: no rebuild yet
+  struct Cand {
+    std::uint32_t i;
+    double r;  // |p_i - c0|
+  };
+  std::vector<Cand> cand;
+  std::size_t pruned_at = 0;  // cand.size() after the last rebuild or pruning
+
+  [[nodiscard]] double threshold() const { return r0 - 2.0 * kB - kSlack; }
+
+  [[gnu::noinline]] double rmax2(const std::vector<Vec3>& pos, const Vec3& c) {
+    if (r0 < 0 || !(norm(c - c0) <= kB - kSlack)) rebuild(pos, c);
+    double m = 0;
+    for (const Cand& k : cand) m = std::max(m, norm2(pos[k.i] - c));
+    return m;
+  }
+  /// Call after pos.push_back(): files the new last monomer.
+  [[gnu::noinline]] void added(const std::vector<Vec3>& pos) {
+    const auto i = static_cast<std::uint32_t>(pos.size() - 1);
+    const double r = norm(pos[i] - c0);
+    r0 = std::max(r0, r);
+    if (r >= threshold()) cand.push_back({i, r});
+    if (cand.size() > 2 * pruned_at + 32) {  // drop those a raised R0 has left behind
+      const double th = threshold();
+      std::erase_if(cand, [th](const Cand& k) { return k.r < th; });
+      pruned_at = cand.size();
+    }
+  }
+  [[gnu::noinline]] void rebuild(const std::vector<Vec3>& pos, const Vec3& c) {
+    c0 = c;
+    r0 = 0;
+    for (const Vec3& p : pos) r0 = std::max(r0, norm(p - c0));
+    const double th = threshold();
+    cand.clear();
+    for (std::uint32_t i = 0; i < pos.size(); ++i) {
+      const double r = norm(pos[i] - c0);
+      if (r >= th) cand.push_back({i, r});
+    }
+    pruned_at = cand.size();
   }
 };
 
@@ -121,16 +289,21 @@ bool roll_to_third(const Cluster& cl, const Vec3& y, std::uint32_t i, std::uint3
 
 }  // namespace
 
-std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohmann::json& info) {
+std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohmann::json& info, bool brute_force) {
   Cluster cl;
   cl.pos.reserve(n);
   cl.add({0, 0, 0});
+  FarthestTracker far;
+  far.added(cl.pos);
   std::size_t made[4] = {1, 0, 0, 0};  // monomers that arrived with 0 (the first), 1, 2, 3 contacts
   std::size_t trajectories = 0;
   for (std::size_t N = 2; N <= n; ++N) {
     const Vec3 c = cl.sum / static_cast<double>(N - 1);
     double rmax2 = 0;
-    for (const auto& p : cl.pos) rmax2 = std::max(rmax2, norm2(p - c));
+    if (brute_force)
+      for (const auto& p : cl.pos) rmax2 = std::max(rmax2, norm2(p - c));
+    else
+      rmax2 = far.rmax2(cl.pos, c);
     const double rmax = std::sqrt(rmax2);
     bool placed = false;
     while (!placed) {
@@ -144,17 +317,10 @@ std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohman
       const Vec3 o = c + r * (std::cos(ph) * e1 + std::sin(ph) * e2) - (rmax + 4.0) * d;
       double best_t = INFINITY;
       std::uint32_t bi = UINT32_MAX;
-      for (std::uint32_t i = 0; i < cl.pos.size(); ++i) {
-        const Vec3 w = cl.pos[i] - o;
-        const double b = dot(w, d);
-        const double q = norm2(w) - b * b;
-        if (q >= 4.0) continue;
-        const double t = b - std::sqrt(4.0 - q);
-        if (t < best_t) {
-          best_t = t;
-          bi = i;
-        }
-      }
+      if (brute_force)
+        cl.hit_brute(o, d, best_t, bi);
+      else
+        cl.hit(o, d, c, rmax, best_t, bi);
       if (bi == UINT32_MAX) continue;  // missed: draw again
       Vec3 x = cl.pos[bi] + 2.0 * normalized(o + best_t * d - cl.pos[bi]);
       if (!cl.clear(x, bi)) continue;  // grazes a second monomer within the tolerance: draw again
@@ -173,6 +339,7 @@ std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohman
         }
       }
       cl.add(x);
+      far.added(cl.pos);
       ++made[contacts];
       placed = true;
     }

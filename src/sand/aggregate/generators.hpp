@@ -18,7 +18,9 @@ std::vector<Vec3> tpca(const GeneratorSpec& spec, nlohmann::json& info);
 
 /// Ballistic particle-cluster aggregation with `migrations` = 0 (BPCA), 1 (BAM1) or 2 (BAM2)
 /// extra contacts sought by rolling after the first contact (Shen, Draine & Johnson 2008).
-std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohmann::json& info);
+/// brute_force: find each trajectory's first hit and R_max by trying every monomer, O(N) each,
+/// instead of through the neighbour grid: the reference the tests compare to, bit for bit.
+std::vector<Vec3> ballistic_pca(std::size_t n, int migrations, Rng& rng, nlohmann::json& info, bool brute_force = false);
 
 /// Ballistic cluster-cluster aggregation, hierarchical, equal-size pairs. See bcca.cpp.
 std::vector<Vec3> bcca(std::size_t n, Rng& rng, nlohmann::json& info);
