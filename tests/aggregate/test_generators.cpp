@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "sand/aggregate/generate.hpp"
+#include "sand/aggregate/generators.hpp"
 #include "sand/aggregate/structure.hpp"
 #include "sand/core/error.hpp"
+#include "sand/core/rng.hpp"
 
 namespace sa = sand::aggregate;
 
@@ -166,6 +168,39 @@ TEST(Generators, MigrationsAddOneAndTwoContactsPerArrival) {
     if (k == 1) {
       EXPECT_EQ(made[2], 0u);
     }
+  }
+}
+
+TEST(Generators, BallisticFastSearchPicksWhatTheBruteForceLoopsPick) {
+  // pca/bam1/bam2 find each trajectory's first hit by walking grid cells along it, and R_max from
+  // a list of the outermost monomers; brute_force = true runs the O(N) loops of the original
+  // code. They must agree to the bit (seeded aggregates must not change): the same monomer at
+  // the same t, the same R_max, so the same positions, trajectory count and random numbers used.
+  // One different choice anywhere would move every later monomer.
+  struct Case {
+    int migrations;
+    std::size_t n;
+    std::uint64_t seed;
+  };
+  std::vector<Case> cases;
+  for (const int m : {0, 1, 2})
+    for (const std::uint64_t seed : {1u, 7u, 42u, 1234567u})
+      for (const std::size_t n : {1u, 2u, 3u, 17u, 300u, 2000u}) cases.push_back({m, n, seed});
+  cases.push_back({0, 5000, 3});
+  cases.push_back({2, 4000, 9});
+  for (const Case& k : cases) {
+    SCOPED_TRACE("migrations " + std::to_string(k.migrations) + ", N " + std::to_string(k.n) + ", seed " + std::to_string(k.seed));
+    sand::Rng r_fast(k.seed), r_ref(k.seed);
+    nlohmann::json i_fast = nlohmann::json::object(), i_ref = nlohmann::json::object();
+    const std::vector<sand::Vec3> fast = sa::detail::ballistic_pca(k.n, k.migrations, r_fast, i_fast);
+    const std::vector<sand::Vec3> ref = sa::detail::ballistic_pca(k.n, k.migrations, r_ref, i_ref, true);
+    ASSERT_EQ(fast.size(), ref.size());
+    std::size_t first_diff = fast.size();
+    for (std::size_t i = 0; i < fast.size() && first_diff == fast.size(); ++i)
+      if (!(fast[i] == ref[i])) first_diff = i;  // exact, not approximate
+    EXPECT_EQ(first_diff, fast.size()) << "first monomer placed differently";
+    EXPECT_EQ(i_fast, i_ref);                        // trajectories, arrivals by contacts
+    EXPECT_EQ(r_fast.uniform(), r_ref.uniform());    // the same random numbers drawn
   }
 }
 
