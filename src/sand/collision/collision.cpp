@@ -189,7 +189,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
         pts.reserve(sizes_by_label[order[r]]);
         for (std::size_t i = 0; i < n; ++i)
           if (static_cast<std::size_t>(lab[i]) == order[r]) pts.push_back(xs[i]);
-        phis.push_back(body_frame_phi(pts, spec.material.radius));
+        phis.push_back(body_frame_phi(pts, spec.material.radius, 32, spec.engine.threads));
       }
       return phis;
     };

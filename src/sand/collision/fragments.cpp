@@ -1,6 +1,8 @@
 #include "sand/collision/fragments.hpp"
 
+#include <cstddef>
 #include <numbers>
+#include <vector>
 
 #include "sand/aggregate/structure.hpp"
 #include "sand/aggregate/union_find.hpp"
@@ -100,7 +102,7 @@ std::size_t pairs_that_can_meet(std::span<const FragmentMotion> fragments, doubl
   return count;
 }
 
-double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions) {
+double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions, int threads) {
   const std::size_t n = x.size();
   if (n == 0) return 0.0;
   Vec3 c;
@@ -131,8 +133,14 @@ double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_
     body.positions.push_back({r(0), r(1), r(2)});
   }
   const std::vector<Vec3> use = aggregate::orientation_directions(directions, 1);
+  // The directions in parallel, summed in order afterwards: the same sum on any thread count.
+  std::vector<double> areas(use.size());
+  const auto count = static_cast<std::ptrdiff_t>(use.size());
+#pragma omp parallel for num_threads(std::max(1, threads)) schedule(dynamic, 1) if (threads > 1)
+  for (std::ptrdiff_t k = 0; k < count; ++k)
+    areas[static_cast<std::size_t>(k)] = aggregate::projected_area_exact(body, use[static_cast<std::size_t>(k)]);
   double sigma = 0.0;
-  for (const Vec3& d : use) sigma += aggregate::projected_area_exact(body, d);
+  for (const double a : areas) sigma += a;
   sigma /= static_cast<double>(use.size());
   const double r_sigma = std::sqrt(sigma / std::numbers::pi);
   const double q = monomer_radius / r_sigma;

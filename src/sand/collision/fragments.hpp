@@ -47,7 +47,8 @@ struct FragmentMotion {
 /// A filling factor phi = N (a / R_sigma)^3 of a fragment that does not change when the fragment
 /// turns: sigma is averaged over `directions` fixed in its principal-axes frame. For the
 /// settling test, not for the reported structure (which uses aggregate::measure).
-[[nodiscard]] double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions = 32);
+[[nodiscard]] double body_frame_phi(std::span<const Vec3> x, double monomer_radius, std::size_t directions = 32,
+                                    int threads = 1);
 
 /// Principal values (descending) of the gyration tensor of a set of points [cm^2].
 [[nodiscard]] std::array<double, 3> gyration_eigenvalues(std::span<const Vec3> x);
