@@ -217,6 +217,7 @@ py::dict measure_py(const darray& positions, double radius, std::size_t orientat
   d["sigma"] = s.sigma;
   d["sigma_spread"] = s.sigma_spread;
   d["contacts"] = s.contacts;
+  d["components"] = s.components;
   d["monomer_radius"] = radius;
   d["area_method"] = s.area_method;
   d["orientations"] = s.orientations;

@@ -413,6 +413,7 @@ double projected_area_pixel(const Aggregate& agg, const Vec3& direction, double 
 std::size_t count_contacts(const Aggregate& agg, double tol) {
   const double a = agg.monomer_radius;
   CellGrid grid(2.0 * a * (1.0 + tol));
+  grid.reserve(agg.size());  // no rehashing while it fills
   const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   std::size_t pairs = 0;
   for (std::uint32_t i = 0; i < agg.size(); ++i) {
@@ -437,6 +438,7 @@ std::vector<int> touching_components(const Aggregate& agg, double tol) {
   UnionFind sets(n);
   const double a = agg.monomer_radius;
   CellGrid grid(2.0 * a * (1.0 + tol));
+  grid.reserve(agg.size());  // no rehashing while it fills
   const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
@@ -493,7 +495,26 @@ Structure measure(const Aggregate& agg, const MeasureOptions& opt) {
   for (const auto& x : agg.positions) rmax2 = std::max(rmax2, norm2(x - c));
   st.r_out = std::sqrt(rmax2) + a;
   st.r_g = radius_of_gyration(agg);
-  st.contacts = count_contacts(agg);
+  {  // touching pairs and connected components in one pass over one grid
+    CellGrid grid(2.0 * a * (1.0 + 1e-6));
+    grid.reserve(agg.size());
+    const double lim2 = std::pow(2.0 * a * (1.0 + 1e-6), 2);
+    UnionFind sets(agg.size());
+    std::size_t pairs = 0;
+    for (std::uint32_t i = 0; i < agg.size(); ++i) {
+      grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
+        if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) {
+          ++pairs;
+          sets.unite(i, j);
+        }
+      });
+      grid.insert(i, agg.positions[i]);
+    }
+    st.contacts = pairs;
+    int pieces = 0;
+    for (const int l : sets.labels()) pieces = std::max(pieces, l + 1);
+    st.components = static_cast<std::size_t>(pieces);
+  }
   st.coordination = 2.0 * static_cast<double>(st.contacts) / static_cast<double>(st.n);
   st.area_method = pixel ? "pixel" : "exact";
   st.orientations = dirs.size();

@@ -31,6 +31,7 @@ struct Structure {
   double sigma_spread = 0;  // standard deviation of sigma over the directions [cm^2]
   double pixel_size = 0;    // pixel side used [cm] (pixel method only, else 0)
   std::size_t contacts = 0; // touching pairs
+  std::size_t components = 0;  // connected pieces of the touching graph (1: one aggregate)
 };
 
 [[nodiscard]] Structure measure(const Aggregate& agg, const MeasureOptions& opt = {});

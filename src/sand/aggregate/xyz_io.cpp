@@ -36,8 +36,8 @@ constexpr double kMaxCentre = 1e9;    // [monomer radii]
   throw Error(fmt::format("{}:{}: {}", name, line, why));
 }
 
-std::vector<std::string_view> split_ws(std::string_view s) {
-  std::vector<std::string_view> out;
+void split_ws(std::string_view s, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t i = 0;
   while (i < s.size()) {
     while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r')) ++i;
@@ -47,6 +47,11 @@ std::vector<std::string_view> split_ws(std::string_view s) {
     out.push_back(s.substr(i, j - i));
     i = j;
   }
+}
+
+std::vector<std::string_view> split_ws(std::string_view s) {
+  std::vector<std::string_view> out;
+  split_ws(s, out);
   return out;
 }
 
@@ -84,11 +89,21 @@ std::vector<std::pair<std::string, std::string>> parse_header(std::string_view s
 }
 
 bool parse_double(std::string_view tok, double& out) {
-  const std::string t(tok);
+  // strtod needs a terminated string: a stack copy for the usual short token
+  char small[64];
+  std::string large;
+  const char* t = small;
+  if (tok.size() < sizeof small) {
+    std::copy(tok.begin(), tok.end(), small);
+    small[tok.size()] = '\0';
+  } else {
+    large.assign(tok);
+    t = large.c_str();
+  }
   char* end = nullptr;
   errno = 0;
-  out = std::strtod(t.c_str(), &end);
-  return end == t.c_str() + t.size() && !t.empty() && errno != ERANGE;
+  out = std::strtod(t, &end);
+  return end == t + tok.size() && !tok.empty() && errno != ERANGE;
 }
 
 nlohmann::json header_value(const std::string& v) {
@@ -215,9 +230,10 @@ Aggregate parse_xyz(const std::string& text, const std::string& name, const Read
     fail(name, lines.size() + 1, fmt::format("file ends after {} of {} monomer lines", lines.size() - 2, n));
   agg.positions.reserve(n);
   double radius = 0;
+  std::vector<std::string_view> tok;  // one line's tokens, the buffer reused
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t lineno = i + 3;
-    const auto tok = split_ws(lines[i + 2]);
+    split_ws(lines[i + 2], tok);
     if (tok.size() != columns)
       fail(name, lineno, fmt::format("expected {} columns (Properties={}), got {}", columns, properties, tok.size()));
     double v[4];
@@ -250,6 +266,7 @@ Aggregate parse_xyz(const std::string& text, const std::string& name, const Read
 
   // Overlaps and duplicates: every pair closer than 2a (1 - max_overlap).
   CellGrid grid(2.0 * radius);
+  grid.reserve(n);
   const double dup2 = std::pow(opt.duplicate_distance * radius, 2);
   const double min_d = 2.0 * radius * (1.0 - opt.max_overlap);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -271,9 +288,21 @@ Aggregate parse_xyz(const std::string& text, const std::string& name, const Read
 Aggregate read_xyz(const std::string& path, const ReadOptions& opt) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open aggregate file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_xyz(ss.str(), path, opt);
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {  // one read into a buffer of the file's size (a pipe or FIFO falls back below)
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    in.clear();
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  return parse_xyz(text, path, opt);
 }
 
 Aggregate read_xyz(const std::string& path) { return read_xyz(path, ReadOptions{}); }

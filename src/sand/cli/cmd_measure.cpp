@@ -51,9 +51,7 @@ void register_measure(CLI::App& app) {
     const double mass = static_cast<double>(s.n) * 4.0 / 3.0 * M_PI * a * a * a * rho;
     const double ratio = s.r_out / s.r_sigma;
     const double fit = 1.21 * std::pow(ratio, -0.3) * std::pow(static_cast<double>(s.n), -0.33);
-    const auto comps = aggregate::touching_components(agg);
-    int ncomp = 0;
-    for (const int c : comps) ncomp = std::max(ncomp, c + 1);
+    const auto ncomp = s.components;
     if (o->json) {
       nlohmann::json j = program_info();
       j["command"] = "measure";
@@ -93,7 +91,7 @@ void register_measure(CLI::App& app) {
       std::printf("phi_sigma     %.4f\n", s.phi_sigma);
       std::printf("R_out         %.6g cm = %.4f a (R_out/R_sigma = %.3f; PD09 fit phi = %.4f)\n", s.r_out, s.r_out / a, ratio, fit);
       std::printf("R_g           %.6g cm = %.4f a\n", s.r_g, s.r_g / a);
-      std::printf("coordination  %.4f (%zu contacts, %d component%s)\n", s.coordination, s.contacts, ncomp, ncomp == 1 ? "" : "s");
+      std::printf("coordination  %.4f (%zu contacts, %zu component%s)\n", s.coordination, s.contacts, ncomp, ncomp == 1 ? "" : "s");
       std::printf("mass          %.6g g (density %.4g g/cm^3)\n", mass, rho);
     }
   });
