@@ -51,7 +51,7 @@ class SpinBarrier {
       return all;
     }
     for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == gen; ++spins) {
-      if (spins < (1u << 16)) {
+      if (spins < kSpinsBeforeYield) {
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #endif
@@ -64,6 +64,12 @@ class SpinBarrier {
   }
 
  private:
+  // A few microseconds of pausing, then a yield at every turn: on a quiet machine the partner
+  // arrives within it, or the yield returns at once; on a loaded one (another job on the other
+  // core) the partner may be waiting for the very CPU this thread holds. With 2^16 pauses
+  // (about 2 ms) before the first yield, a 2-thread run beside another job ran at 0.03x of one
+  // thread; with 2^7, at 0.75x (bench/threads.sh, docs/performance-engine.md).
+  static constexpr unsigned kSpinsBeforeYield = 1u << 7;
   unsigned count_;
   alignas(64) std::atomic<unsigned> arrived_{0};
   std::atomic<unsigned> pending_{0};  // same line as arrived_: one transfer for both
