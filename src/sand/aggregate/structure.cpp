@@ -363,6 +363,22 @@ double pixel_area(Projection& p, double h, double off_u, double off_v, std::vect
   return static_cast<double>(count) * h * h;
 }
 
+/// Calls f(i, j) once for every pair with |x_i - x_j| <= 2a (1 + tol), j < i: the one walk behind
+/// the contact count, the components and measure's pass that does both.
+template <class F>
+void for_each_touching_pair(const Aggregate& agg, double tol, F&& f) {
+  const double a = agg.monomer_radius;
+  CellGrid grid(2.0 * a * (1.0 + tol));
+  grid.reserve(agg.size());  // no rehashing while it fills
+  const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
+  for (std::uint32_t i = 0; i < agg.size(); ++i) {
+    grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
+      if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) f(i, j);
+    });
+    grid.insert(i, agg.positions[i]);
+  }
+}
+
 void require_monomers(const Aggregate& agg, const char* what) {
   if (agg.positions.empty()) throw Error(fmt::format("{}: the aggregate has zero monomers", what));
   if (!(agg.monomer_radius > 0)) throw Error(fmt::format("{}: monomer radius {} is not positive", what, agg.monomer_radius));
@@ -411,17 +427,8 @@ double projected_area_pixel(const Aggregate& agg, const Vec3& direction, double 
 }
 
 std::size_t count_contacts(const Aggregate& agg, double tol) {
-  const double a = agg.monomer_radius;
-  CellGrid grid(2.0 * a * (1.0 + tol));
-  grid.reserve(agg.size());  // no rehashing while it fills
-  const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
   std::size_t pairs = 0;
-  for (std::uint32_t i = 0; i < agg.size(); ++i) {
-    grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
-      if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) ++pairs;
-    });
-    grid.insert(i, agg.positions[i]);
-  }
+  for_each_touching_pair(agg, tol, [&](std::uint32_t, std::uint32_t) { ++pairs; });
   return pairs;
 }
 
@@ -434,18 +441,8 @@ double radius_of_gyration(const Aggregate& agg) {
 }
 
 std::vector<int> touching_components(const Aggregate& agg, double tol) {
-  const std::size_t n = agg.size();
-  UnionFind sets(n);
-  const double a = agg.monomer_radius;
-  CellGrid grid(2.0 * a * (1.0 + tol));
-  grid.reserve(agg.size());  // no rehashing while it fills
-  const double lim2 = std::pow(2.0 * a * (1.0 + tol), 2);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
-      if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) sets.unite(i, j);
-    });
-    grid.insert(i, agg.positions[i]);
-  }
+  UnionFind sets(agg.size());
+  for_each_touching_pair(agg, tol, [&](std::uint32_t i, std::uint32_t j) { sets.unite(i, j); });
   return sets.labels();
 }
 
@@ -496,20 +493,12 @@ Structure measure(const Aggregate& agg, const MeasureOptions& opt) {
   st.r_out = std::sqrt(rmax2) + a;
   st.r_g = radius_of_gyration(agg);
   {  // touching pairs and connected components in one pass over one grid
-    CellGrid grid(2.0 * a * (1.0 + 1e-6));
-    grid.reserve(agg.size());
-    const double lim2 = std::pow(2.0 * a * (1.0 + 1e-6), 2);
     UnionFind sets(agg.size());
     std::size_t pairs = 0;
-    for (std::uint32_t i = 0; i < agg.size(); ++i) {
-      grid.for_each_near(agg.positions[i], [&](std::uint32_t j) {
-        if (norm2(agg.positions[i] - agg.positions[j]) <= lim2) {
-          ++pairs;
-          sets.unite(i, j);
-        }
-      });
-      grid.insert(i, agg.positions[i]);
-    }
+    for_each_touching_pair(agg, 1e-6, [&](std::uint32_t i, std::uint32_t j) {
+      ++pairs;
+      sets.unite(i, j);
+    });
     st.contacts = pairs;
     int pieces = 0;
     for (const int l : sets.labels()) pieces = std::max(pieces, l + 1);
