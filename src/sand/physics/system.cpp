@@ -15,8 +15,8 @@
 //   7. optional relaxation damping (exact velocity scaling, loss booked).
 // Threads: OpenMP starts a team once per run(); each thread takes a contiguous slice of pair
 // chunks and the monomers those pairs start from, and the phases meet at a spinning barrier
-// (team.hpp). Monomers are kept in a spatial order (along the longest extent), so slices are
-// slabs.
+// (team.hpp). Monomers are kept in a spatial order (slabs along the longest extent, a Morton
+// curve inside each: spatial_order.hpp), so slices are slabs and neighbours are near in memory.
 // Results are bitwise independent of the thread count: no floating-point sum depends on
 // the partition of work among threads.
 #include "sand/physics/system.hpp"
@@ -37,6 +37,7 @@
 #include "sand/physics/neighbor_list.hpp"
 #include "sand/physics/pair_batch.hpp"
 #include "sand/physics/pair_table.hpp"
+#include "sand/physics/spatial_order.hpp"
 #include "sand/physics/team.hpp"
 
 #ifdef _OPENMP
@@ -86,8 +87,8 @@ struct System::Impl {
   // asks for them all at once (prefetch) before it needs them, so the transfers overlap.
   std::vector<std::vector<std::uint32_t>> remote_monomers, remote_pairs;
 
-  // Monomers are stored in a spatial order (along the longest extent), so that a thread's
-  // slice of monomers and of pairs is a slab and the threads rarely touch each other's data. The
+  // Monomers are stored in a spatial order (spatial_order.hpp), so that a thread's slice of
+  // monomers and of pairs is a slab and the threads rarely touch each other's data. The
   // public interface speaks of the order of add_particle: `order` maps internal -> external,
   // `slot` external -> internal; the external views of the state are refreshed on demand.
   std::vector<std::uint32_t> order, slot;
@@ -133,20 +134,13 @@ void System::Impl::sort_spatially() {
   order_dirty = false;
   rebuilds_since_sort = 0;
   const std::size_t n = x.size();
-  // Order along the longest extent of the system: a thread's slice is then a slab, and two
-  // threads meet at one plane (for a collision, near the contact zone between the two
-  // aggregates). Ties (never in practice) go by the caller's numbering.
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& p : x) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  const Vec3 ext = hi - lo;
-  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-  std::vector<std::pair<double, std::uint32_t>> code(n);  // (coordinate, external index)
-  std::vector<std::uint32_t> internal_of(n);             // external -> old internal
+  // Slabs along the longest extent, a Morton curve inside each (spatial_order.hpp); cells of
+  // the list's cutoff. Ties (monomers in one cell) go by the caller's numbering.
+  const std::vector<std::uint64_t> keys = spatial_keys(x, cutoff);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> code(n);  // (key, external index)
+  std::vector<std::uint32_t> internal_of(n);                     // external -> old internal
   for (std::size_t k = 0; k < n; ++k) {
-    code[k] = {x[k][axis], order[k]};
+    code[k] = {keys[k], order[k]};
     internal_of[order[k]] = static_cast<std::uint32_t>(k);
   }
   std::sort(code.begin(), code.end());
