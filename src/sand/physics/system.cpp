@@ -337,20 +337,39 @@ Slice System::Impl::monomer_slice(int id, int count) const {
 /// for the fused pass and the separate drift, so that the two are the same arithmetic.
 struct KickDrift {
   double hm, hi, h, half_skin2;  // dt/(2 m), dt/(2 I), dt, (skin/2)^2
-  /// Returns whether the monomer moved more than half the skin since the list was built.
-  SAND_NO_CONTRACT bool operator()(Vec3& x, Vec3& v, Vec3& w, const Vec3& f, const Vec3& t, const Vec3& built) const {
+  // Inlined into the SAND_NO_CONTRACT callers, whose options it takes. Two functions, so that
+  // the callers' loops over monomers are each simple enough to vectorise.
+  /// The first half kick and the drift.
+  void move(Vec3& x, Vec3& v, Vec3& w, const Vec3& f, const Vec3& t) const {
     v += hm * f;
     w += hi * t;
     x += h * v;
-    return norm2(x - built) > half_skin2;
   }
+  /// Whether the monomer moved more than half the skin since the list was built.
+  [[nodiscard]] bool moved_far(const Vec3& x, const Vec3& built) const { return norm2(x - built) > half_skin2; }
 };
+
+namespace {
+
+/// Whether any of a, b, c has a component that is not finite; branch-free (bitwise ORs of
+/// compares, so that the monomer loops below vectorise).
+inline int any_non_finite(const Vec3& a, const Vec3& b, const Vec3& c) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  return !(std::abs(a.x) <= kMax) | !(std::abs(a.y) <= kMax) | !(std::abs(a.z) <= kMax) | !(std::abs(b.x) <= kMax) |
+         !(std::abs(b.y) <= kMax) | !(std::abs(b.z) <= kMax) | !(std::abs(c.x) <= kMax) | !(std::abs(c.y) <= kMax) |
+         !(std::abs(c.z) <= kMax);
+}
+
+}  // namespace
 
 SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, int id, int count, int& bad,
                                                     int& rebuild) {
   // Per-monomer sum over its pairs in CSR order; with `kick` the second half kick and the
   // finiteness check; with `drift_next` also the next step's first half kick, drift and list
-  // check (the same force kicks twice: v += dt F/m in one pass).
+  // check (the same force kicks twice: v += dt F/m in one pass). Blocks of monomers: first
+  // the sums (a gather), then the kicks as plain loops over the block that the compiler
+  // vectorises, the block's forces still in L1.
+  constexpr std::size_t kBlock = 128;
   const std::uint32_t* as = adj_start.data();
   const std::uint32_t* a = adj.data();
   const PairForce* pf = pairs.force.data();
@@ -364,32 +383,47 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
   const KickDrift kick_drift{hm, hi, dt, 0.25 * skin * skin};
   int bad_here = 0, rebuild_here = 0;
   const Slice mine = monomer_slice(id, count);
-  for (std::size_t i = mine.begin; i < mine.end; ++i) {
-    Vec3 fi{}, ti{};
-    for (std::uint32_t e = as[i]; e < as[i + 1]; ++e) {
-      // Branch-free: side 0 (monomer i of the pair) gets +f and t1, side 1 gets -f and t2.
-      const std::uint32_t k = a[e] >> 1, side = a[e] & 1u;
-      const PairForce& pk = pf[k];
-      fi += (1.0 - 2.0 * static_cast<double>(side)) * pk.f;
-      ti += (&pk.t1)[side];
+  for (std::size_t b0 = mine.begin; b0 < mine.end; b0 += kBlock) {
+    const std::size_t b1 = std::min(mine.end, b0 + kBlock);
+    for (std::size_t i = b0; i < b1; ++i) {
+      Vec3 fi{}, ti{};
+      for (std::uint32_t e = as[i]; e < as[i + 1]; ++e) {
+        // Branch-free: side 0 (monomer i of the pair) gets +f and t1, side 1 gets -f and t2.
+        const std::uint32_t k = a[e] >> 1, side = a[e] & 1u;
+        const PairForce& pk = pf[k];
+        fi += (1.0 - 2.0 * static_cast<double>(side)) * pk.f;
+        ti += (&pk.t1)[side];
+      }
+      fs[i] = fi;
+      ts[i] = ti;
     }
-    fs[i] = fi;
-    ts[i] = ti;
     if (!kick) continue;
-    vk[i] += hm * fi;
-    wk[i] += hi * ti;
-    bad_here |= !(is_finite(vk[i]) && is_finite(wk[i]) && is_finite(xs[i]));
-    if (drift_next) rebuild_here |= kick_drift(xs[i], vk[i], wk[i], fi, ti, xb[i]);
+    if (drift_next) {
+      for (std::size_t i = b0; i < b1; ++i) {
+        vk[i] += hm * fs[i];
+        wk[i] += hi * ts[i];
+        bad_here |= any_non_finite(vk[i], wk[i], xs[i]);
+        kick_drift.move(xs[i], vk[i], wk[i], fs[i], ts[i]);
+      }
+      for (std::size_t i = b0; i < b1; ++i) rebuild_here |= kick_drift.moved_far(xs[i], xb[i]);
+    } else {
+      for (std::size_t i = b0; i < b1; ++i) {
+        vk[i] += hm * fs[i];
+        wk[i] += hi * ts[i];
+        bad_here |= any_non_finite(vk[i], wk[i], xs[i]);
+      }
+    }
   }
   bad = bad_here;
   if (drift_next) rebuild = rebuild_here;
 }
 
-void System::Impl::drift(int id, int count, int& rebuild) {
+SAND_NO_CONTRACT void System::Impl::drift(int id, int count, int& rebuild) {
   const KickDrift kick_drift{0.5 * dt * inv_mass, 0.5 * dt * inv_inertia, dt, 0.25 * skin * skin};
   int rebuild_here = 0;
   const Slice mine = monomer_slice(id, count);
-  for (std::size_t i = mine.begin; i < mine.end; ++i) rebuild_here |= kick_drift(x[i], v[i], w[i], f[i], t[i], x_built[i]);
+  for (std::size_t i = mine.begin; i < mine.end; ++i) kick_drift.move(x[i], v[i], w[i], f[i], t[i]);
+  for (std::size_t i = mine.begin; i < mine.end; ++i) rebuild_here |= kick_drift.moved_far(x[i], x_built[i]);
   rebuild = rebuild_here;
 }
 
