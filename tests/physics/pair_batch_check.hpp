@@ -28,7 +28,10 @@ ContactParams quartz_params(bool inelastic) {
   return contact_params(m, d, d.k_r, d.k_s, d.k_t, 0.0, 1e-10, inelastic, true);
 }
 
-enum class Lane { Regular, Fast, Apart, Forming, Breaking, Rolling, Spinning };
+// Rolling: both pointers tilted about random axes (past the rolling and the sliding limit);
+// PureRoll: the two monomers turned the opposite ways about one axis normal to the line of
+// centres, as two gears roll (past the rolling limit only: Delta n stays along n_c).
+enum class Lane { Regular, Fast, Apart, Forming, Breaking, Rolling, PureRoll, Spinning };
 
 /// A table of pairs (2k, 2k + 1) of the given kinds, with positions and half-step spins.
 struct Batch {
@@ -70,6 +73,11 @@ Batch make_batch(const ContactParams& p, const std::vector<Lane>& kinds, Rng& rn
       const double tilt = kind == Lane::Rolling ? 0.05 : 3e-4;
       st.b1 = rotate(from_axis_angle(rng.unit_vector(), tilt), -u);
       st.b2 = rotate(from_axis_angle(rng.unit_vector(), tilt), u);
+      if (kind == Lane::PureRoll) {
+        const Vec3 axis = normalized(cross(u, rng.unit_vector()));
+        st.b1 = rotate(from_axis_angle(axis, 0.02), -u);
+        st.b2 = rotate(from_axis_angle(axis, -0.02), u);
+      }
       st.phi = rng.uniform(-0.5, 0.5) * p.phi_crit;
       st.energy = 1e-10;
     }
@@ -97,23 +105,29 @@ void check_pair_batch(double tol) {
     const ContactParams p = quartz_params(inelastic);
     Rng rng(11);
     std::vector<Lane> kinds;
-    const Lane special[] = {Lane::Apart, Lane::Forming, Lane::Breaking, Lane::Rolling, Lane::Spinning, Lane::Fast};
-    for (std::size_t k = 0; k < 8 * kWidth; ++k) kinds.push_back(k % 3 == 2 ? special[(k / 3) % 6] : Lane::Regular);
+    const Lane special[] = {Lane::Apart,    Lane::Forming,  Lane::Breaking, Lane::Rolling,
+                            Lane::PureRoll, Lane::Spinning, Lane::Fast};
+    for (std::size_t k = 0; k < 8 * kWidth; ++k) kinds.push_back(k % 3 == 2 ? special[(k / 3) % 7] : Lane::Regular);
     const Batch original = make_batch(p, kinds, rng);
     Batch fast = original;
-    std::size_t handed_back = 0, regular = 0;
+    std::size_t handed_back = 0, regular = 0, rolled = 0;
     for (std::size_t k0 = 0; k0 < kinds.size(); k0 += kWidth) {
-      const unsigned rest = batch::evaluate(p, fast.table, k0, fast.x.data(), fast.w.data());
+      batch::RollSlips slips;
+      const unsigned rest = batch::evaluate(p, fast.table, k0, fast.x.data(), fast.w.data(), slips);
       for (std::size_t l = 0; l < kWidth; ++l) {
         const std::size_t k = k0 + l;
         const Lane kind = kinds[k];
         const bool back = (rest >> l) & 1u;
         handed_back += back;
-        // Every lane with an event, a slip or a large turn goes back; with every channel
-        // elastic a rolling tilt is no slip. Lanes with nothing to do and regular lanes stay.
+        // Every lane with an event, a sliding slip or a large turn goes back; with every channel
+        // elastic a tilt is no slip. Lanes with nothing to do, regular lanes and pure rolling
+        // slips stay (a rolling slip is booked in `slips`).
         const bool must_go_back = kind == Lane::Forming || kind == Lane::Breaking || kind == Lane::Spinning ||
                                   (kind == Lane::Rolling && inelastic);
         EXPECT_EQ(back, must_go_back) << "pair " << k << " kind " << static_cast<int>(kind);
+        const bool slipped = (slips.lanes >> l) & 1u;
+        EXPECT_EQ(slipped, kind == Lane::PureRoll && inelastic) << "pair " << k;
+        rolled += slipped;
         const PairState before = original.table.load(k);
         const PairState after = fast.table.load(k);
         if (back || kind == Lane::Apart) {
@@ -132,6 +146,14 @@ void check_pair_batch(double tol) {
         evaluate_pair(p, ref, x1, x2, {}, {}, original.w[ref.i], original.w[ref.j], 2.4e-12, 3.5e-21, true, ref_f,
                       tally);
         EXPECT_EQ(tally.events(), 0u);
+        EXPECT_EQ(tally.sliding, 0.0);
+        EXPECT_EQ(tally.twisting, 0.0);
+        if (slipped) {
+          EXPECT_GT(tally.rolling, 0.0);
+          expect_close(slips.energy[l], tally.rolling, p.F_c * p.delta_c, tol, "rolling loss", k);
+        } else {
+          EXPECT_EQ(tally.rolling, 0.0);
+        }
         const PairForce got = fast.table.load_force(k);
         const double fs = p.F_c, ts = p.F_c * p.r, es = p.F_c * p.delta_c;
         expect_close(after.s, ref.s, 1.0, tol, "s", k);
@@ -149,6 +171,7 @@ void check_pair_batch(double tol) {
     }
     EXPECT_GT(regular, kinds.size() / 2);  // the batch did most of the work
     EXPECT_GT(handed_back, 0u);
+    EXPECT_EQ(rolled > 0, inelastic);
   }
 }
 

@@ -227,6 +227,23 @@ inline T spring_energy(const ContactParams& p, const T& phi, const Pointers<T, V
   return 0.5 * (kr * g.sum2 + ks * g.dp2 + p.k_t * phi * phi);
 }
 
+/// Rolling plus sliding spring energy [erg]: from the pointer geometry g, or from the pointers
+/// themselves (after a slip correction moved them).
+template <class T, class V>
+inline T pointer_spring_energy(const ContactParams& p, const Pointers<T, V>& g) {
+  return 0.5 * (p.k_r * p.R * p.R * g.sum2 + p.k_s * p.r * p.r * g.dp2);
+}
+template <class V>
+inline auto pointer_spring_energy(const ContactParams& p, const V& n1, const V& n2, const V& nc) {
+  return rolling::energy(n1, n2, p.R, p.k_r) + sliding::energy(n1, n2, nc, p.r, p.k_s);
+}
+/// What a slip correction books [erg]: the drop of the spring energy from `before` to `after`
+/// less the step's artefact 1/2 k ex^2 (ex: the excess over the limit; see the file comment).
+template <class T>
+inline T slip_loss(const T& before, const T& after, double k, const T& ex) {
+  return before - after - 0.5 * k * ex * ex;
+}
+
 /// Turns the unit vector n by the rotation vector th (angle |th| about th/|th|): the series for
 /// small angles, sin and cos otherwise.
 inline Vec3 turn(const Vec3& n, const Vec3& th) {
@@ -355,18 +372,15 @@ inline void evaluate_pair(const ContactParams& p, PairState& st, const Vec3& x1,
     const bool roll_slip = rolls(p, g.sum2);
     const bool slide_slip = slides(p, g.dp2);
     if (roll_slip || slide_slip) [[unlikely]] {
-      double before = 0.5 * (p.k_r * p.R * p.R * g.sum2 + p.k_s * p.r * p.r * g.dp2);
+      double before = pointer_spring_energy(p, g);
       if (roll_slip) {
         const double ex = rolling::correct(n1, n2, p.R, p.r, p.xi_crit);
-        const double after = rolling::energy(n1, n2, p.R, p.k_r) + sliding::energy(n1, n2, nc, p.r, p.k_s);
-        tally.rolling += before - after - 0.5 * p.k_r * ex * ex;
+        const double after = pointer_spring_energy(p, n1, n2, nc);
+        tally.rolling += slip_loss(before, after, p.k_r, ex);
         before = after;
       }
       const double ex = sliding::correct(n1, n2, nc, p.r, p.zeta_crit);
-      if (ex > 0.0) {
-        const double after = rolling::energy(n1, n2, p.R, p.k_r) + sliding::energy(n1, n2, nc, p.r, p.k_s);
-        tally.sliding += before - after - 0.5 * p.k_s * ex * ex;
-      }
+      if (ex > 0.0) tally.sliding += slip_loss(before, pointer_spring_energy(p, n1, n2, nc), p.k_s, ex);
       st.b1 = n1;
       st.b2 = n2;
       g = pointers(n1, n2, nc);

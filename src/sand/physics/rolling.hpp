@@ -14,12 +14,14 @@
 
 namespace sand::physics::rolling {
 
-[[nodiscard]] inline Vec3 displacement(const Vec3& n1, const Vec3& n2, double R) { return R * (n1 + n2); }
-[[nodiscard]] inline double energy(const Vec3& n1, const Vec3& n2, double R, double k_r) {
+/// V: Vec3, or a SIMD lane pack's 3-vector (pair_batch.hpp), here and below.
+template <class V>
+[[nodiscard]] inline V displacement(const V& n1, const V& n2, double R) { return R * (n1 + n2); }
+template <class V>
+[[nodiscard]] inline auto energy(const V& n1, const V& n2, double R, double k_r) {
   return 0.5 * k_r * norm2(displacement(n1, n2, R));
 }
-/// Torque on monomer 1 (monomer 2 gets the negative) [dyn cm]. V is Vec3 or a SIMD lane pack's
-/// 3-vector (pair_batch.hpp): the composer (contact_law.hpp) calls it for both.
+/// Torque on monomer 1 (monomer 2 gets the negative) [dyn cm].
 template <class V>
 [[nodiscard]] inline V torque1(const V& n1, const V& n2, double R, double k_r) {
   return (-(k_r * R * R)) * cross(n1, n2);

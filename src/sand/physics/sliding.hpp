@@ -14,11 +14,14 @@
 
 namespace sand::physics::sliding {
 
-[[nodiscard]] inline Vec3 dn_perp(const Vec3& n1, const Vec3& n2, const Vec3& nc) {
-  const Vec3 dn = n1 - n2;
+/// V: Vec3, or a SIMD lane pack's 3-vector (pair_batch.hpp).
+template <class V>
+[[nodiscard]] inline V dn_perp(const V& n1, const V& n2, const V& nc) {
+  const V dn = n1 - n2;
   return dn - dot(dn, nc) * nc;
 }
-[[nodiscard]] inline double energy(const Vec3& n1, const Vec3& n2, const Vec3& nc, double r, double k_s) {
+template <class V>
+[[nodiscard]] inline auto energy(const V& n1, const V& n2, const V& nc, double r, double k_s) {
   return 0.5 * k_s * r * r * norm2(dn_perp(n1, n2, nc));
 }
 

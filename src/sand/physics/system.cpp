@@ -270,9 +270,17 @@ int System::Impl::pair_loop(bool twist, int id, int count) {
     const std::size_t begin = c * kChunk, end = std::min(np, begin + kChunk);
     std::size_t k = begin;
     if (batched) {
+      batch::RollSlips slips;
       for (; k + batch::kWidth <= end; k += batch::kWidth) {
-        for (unsigned rest = batch::evaluate(p, tab, k, xs, ws); rest != 0; rest &= rest - 1)
-          scalar(k + static_cast<std::size_t>(std::countr_zero(rest)), tally);
+        const unsigned rest = batch::evaluate(p, tab, k, xs, ws, slips);
+        // The lanes handed back and the rolling slips booked, in pair order.
+        for (unsigned todo = rest | slips.lanes; todo != 0; todo &= todo - 1) {
+          const auto l = static_cast<unsigned>(std::countr_zero(todo));
+          if ((rest >> l) & 1u)
+            scalar(k + l, tally);
+          else
+            tally.rolling += slips.energy[l];
+        }
       }
     }
     for (; k < end; ++k) scalar(k, tally);
