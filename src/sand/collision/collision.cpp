@@ -12,6 +12,7 @@
 #include "sand/aggregate/structure.hpp"
 #include "sand/collision/classify.hpp"
 #include "sand/collision/fragments.hpp"
+#include "sand/collision/settling.hpp"
 #include "sand/collision/setup.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
@@ -71,33 +72,6 @@ void write_frame(std::ofstream& out, const physics::System& sys, std::span<const
     out << "Si " << x[i].x << ' ' << x[i].y << ' ' << x[i].z << ' ' << r << ' ' << (i < n1 ? 0 : 1) << ' '
         << (labels.empty() ? 0 : labels[i]) << '\n';
   }
-}
-
-// The settling test's tolerances (docs/collision.md, "Settling").
-constexpr double settle_phi_tolerance = 0.01;     // relative change of a large fragment's phi
-constexpr double settle_large_fraction = 0.01;    // a "large" fragment holds at least this share of N
-constexpr double settle_mass_tolerance = 0.02;    // relative change of a large fragment's mass
-constexpr double settle_count_tolerance = 0.01;   // relative change of the number of fragments
-
-/// Whether two outcomes (fragment sizes, descending) are the same for what the seed measures:
-/// the same large fragments (>= 1% of the mass) with masses within 2% (or one monomer), and a
-/// fragment count within 1% (or one). A monomer chipped off or caught by a cloud of hundreds
-/// of small fragments does not count as a change.
-bool same_outcome(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b) {
-  if (a.empty() || b.empty()) return a.empty() && b.empty();
-  std::size_t total = 0;
-  for (const std::size_t s : a) total += s;
-  const double large = settle_large_fraction * static_cast<double>(total);
-  std::size_t la = 0, lb = 0;
-  while (la < a.size() && static_cast<double>(a[la]) >= large) ++la;
-  while (lb < b.size() && static_cast<double>(b[lb]) >= large) ++lb;
-  if (la != lb) return false;
-  for (std::size_t k = 0; k < la; ++k) {
-    const double d = std::abs(static_cast<double>(a[k]) - static_cast<double>(b[k]));
-    if (d > std::max(1.0, settle_mass_tolerance * static_cast<double>(b[k]))) return false;
-  }
-  const double dn = std::abs(static_cast<double>(a.size()) - static_cast<double>(b.size()));
-  return dn <= std::max(1.0, settle_count_tolerance * static_cast<double>(b.size()));
 }
 
 /// The record's inputs and the collision's scales, before anything runs.
@@ -230,7 +204,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
         }
         std::vector<std::size_t> sizes = by_label;
         std::sort(sizes.begin(), sizes.end(), std::greater<>());
-        if (!same_outcome(sizes, ref_sizes)) {
+        if (!settling::same_outcome(sizes, ref_sizes)) {
           ref_sizes = sizes;
           ref_phi = largest_phi(labels, by_label);
           last_phi = sys.time();
@@ -240,7 +214,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
           last_phi = sys.time();
           bool moved = phi.size() != ref_phi.size();
           for (std::size_t r = 0; !moved && r < phi.size(); ++r)
-            moved = std::abs(phi[r] - ref_phi[r]) > settle_phi_tolerance * ref_phi[r];
+            moved = std::abs(phi[r] - ref_phi[r]) > settling::kPhiTolerance * ref_phi[r];
           if (moved) {
             ref_sizes = sizes;
             ref_phi = phi;
@@ -253,7 +227,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
           // Only fragments that hold at least 1% of the mass each can change the outcome by meeting.
           std::vector<FragmentMotion> large;
           for (const auto& f : motion)
-            if (static_cast<double>(f.n) >= settle_large_fraction * static_cast<double>(n)) large.push_back(f);
+            if (static_cast<double>(f.n) >= settling::kLargeFraction * static_cast<double>(n)) large.push_back(f);
           const double horizon = std::max(0.0, max_time - t);
           const std::size_t meet_now = pairs_that_can_meet(large, contact_distance, horizon);
           pairs_meeting_later = pairs_that_can_meet(large, contact_distance, 1e300) - meet_now;
@@ -442,10 +416,11 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   out["settled"] = settle_reason.rfind("not settled", 0) != 0;
   out["settle_reason"] = settle_reason;
   out["settling"] = {{"quiet_window", quiet_window},
-                     {"phi_tolerance", settle_phi_tolerance},
-                     {"large_fraction", settle_large_fraction},
-                     {"large_mass_tolerance", settle_mass_tolerance},
-                     {"count_tolerance", settle_count_tolerance},
+                     {"phi_tolerance", settling::kPhiTolerance},
+                     {"large_fraction", settling::kLargeFraction},
+                     {"large_mass_tolerance", settling::kLargeMassTolerance},
+                     {"count_tolerance", settling::kCountTolerance},
+                     {"small_mass_tolerance", settling::kSmallMassTolerance},
                      {"max_sim_time", max_time},
                      {"pairs_meeting_after_limit", pairs_meeting_later},
                      {"units", "s"}};
