@@ -25,32 +25,44 @@ std::uint64_t morton_by_bits(std::uint64_t a, std::uint64_t b, std::uint64_t c, 
 
 }  // namespace
 
-TEST(SpatialOrder, InsideACubeTheKeyIsTheMortonCodeOfTheCell) {
-  // 8 x 8 x 8 cells of edge 1, a point at each cell's centre (x longest by a hair, so x is
-  // the "along" axis and the slab is the whole cube): the key is the Morton code of (x, y, z).
-  std::vector<Vec3> x;
-  std::vector<std::uint64_t> expected;
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j)
-      for (int k = 0; k < 8; ++k) {
-        x.push_back({i + 0.5 + (i == 7 ? 1e-9 : 0.0), j + 0.5, k + 0.5});
-        expected.push_back(morton_by_bits(i, j, k, 3));
-      }
-  EXPECT_EQ(spatial_keys(x, 1.0), expected);
+/// The key spatial_keys should give the cell (i along, j, k across) of a system whose shorter
+/// extents span 2^bits cells: slabs 2^(bits - 2) cells thick, Morton order inside.
+std::uint64_t expected_key(std::uint64_t i, std::uint64_t j, std::uint64_t k, int bits) {
+  const int along_bits = std::max(0, bits - 2);
+  const std::uint64_t slab = i >> along_bits, in_slab = i & ((std::uint64_t{1} << along_bits) - 1);
+  return slab << (3 * bits) | morton_by_bits(in_slab, j, k, bits);
 }
 
-TEST(SpatialOrder, ALongSystemIsCutIntoCubicSlabsInOrder) {
-  // 64 x 4 x 4 cells: slabs of 4 cells along x (the longest), every key of slab s below every
-  // key of slab s + 1, each slab a Morton-ordered 4 x 4 x 4 cube.
+TEST(SpatialOrder, InsideASlabTheKeyIsTheMortonCodeOfTheCell) {
+  // 16 x 16 x 16 cells of edge 1, a point at each cell's centre (x longest by a hair, so x is
+  // the "along" axis): slabs of 4 cells in x, each a Morton-ordered 4 x 16 x 16 box.
+  std::vector<Vec3> x;
+  std::vector<std::uint64_t> expected;
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k) {
+        x.push_back({i + 0.5 + (i == 15 ? 1e-9 : 0.0), j + 0.5, k + 0.5});
+        expected.push_back(expected_key(i, j, k, 4));
+      }
+  const auto keys = spatial_keys(x, 1.0);
+  EXPECT_EQ(keys, expected);
+  // Every key of slab s is below every key of slab s + 1.
+  for (std::size_t m = 0; m < x.size(); ++m)
+    for (std::size_t q = 0; q < x.size(); q += 37)
+      if (static_cast<int>(x[m].x) / 4 < static_cast<int>(x[q].x) / 4) ASSERT_LT(keys[m], keys[q]) << m << ' ' << q;
+}
+
+TEST(SpatialOrder, ALongSystemIsCutIntoSlabsAlongItsLongestAxis) {
+  // 64 x 8 x 8 cells: slabs of 2 cells along x (the longest).
   std::vector<Vec3> x;
   for (int i = 0; i < 64; ++i)
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) x.push_back({i + 0.5, j + 0.5, k + 0.5});
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k) x.push_back({i + 0.5, j + 0.5, k + 0.5});
   const auto keys = spatial_keys(x, 1.0);
   for (std::size_t m = 0; m < x.size(); ++m) {
     const auto i = static_cast<std::uint64_t>(x[m].x), j = static_cast<std::uint64_t>(x[m].y),
                k = static_cast<std::uint64_t>(x[m].z);
-    EXPECT_EQ(keys[m], (i / 4) << 6 | morton_by_bits(i % 4, j, k, 2)) << m;
+    EXPECT_EQ(keys[m], expected_key(i, j, k, 3)) << m;
   }
   // The longest axis is found whichever it is: the same points with x and z swapped.
   std::vector<Vec3> swapped;
@@ -60,8 +72,13 @@ TEST(SpatialOrder, ALongSystemIsCutIntoCubicSlabsInOrder) {
     const auto i = static_cast<std::uint64_t>(x[m].x), j = static_cast<std::uint64_t>(x[m].y),
                k = static_cast<std::uint64_t>(x[m].z);
     // along = z, then (z + 1) % 3 = x, then y
-    EXPECT_EQ(keys_z[m], (i / 4) << 6 | morton_by_bits(i % 4, k, j, 2)) << m;
+    EXPECT_EQ(keys_z[m], expected_key(i, k, j, 3)) << m;
   }
+  // A system two cells across: slabs one cell thick, i.e. a sort along x, then (y, z).
+  std::vector<Vec3> thin;
+  for (int i = 0; i < 10; ++i) thin.push_back({9.5 - i, (i % 2) + 0.5, 0.5});
+  const auto keys_thin = spatial_keys(thin, 1.0);
+  for (std::size_t m = 1; m < thin.size(); ++m) EXPECT_GT(keys_thin[m - 1], keys_thin[m]);
 }
 
 TEST(SpatialOrder, NeighboursEndUpNearInMemory) {

@@ -30,9 +30,10 @@ std::vector<std::uint64_t> spatial_keys(std::span<const Vec3> x, double cell) {
   const Vec3 ext = hi - lo;
   const int along = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const int across1 = (along + 1) % 3, across2 = (along + 2) % 3;
-  // At most 2^20 cells per axis: three 20-bit coordinates in the Morton code and at most 20
-  // bits of slab index fit 64 bits (20 - b + 3b <= 60).
+  // At most 2^20 cells per axis: three 20-bit coordinates in the Morton code and at most
+  // 22 - b bits of slab index fit 64 bits (22 - b + 3b <= 62).
   constexpr int kMaxBits = 20;
+  constexpr int kFlatSlab = 2;  // slabs 2^kFlatSlab times thinner than wide (spatial_order.hpp)
   constexpr std::uint64_t kMaxCell = (std::uint64_t{1} << kMaxBits) - 1;
   const double edge = std::max(cell, std::max({ext.x, ext.y, ext.z}) / static_cast<double>(kMaxCell));
   const double inv_edge = 1.0 / edge;
@@ -41,12 +42,13 @@ std::vector<std::uint64_t> spatial_keys(std::span<const Vec3> x, double cell) {
   };
   const std::uint64_t across_cells = std::max(cell_of(hi, across1), cell_of(hi, across2)) + 1;
   const int bits = static_cast<int>(std::bit_width(across_cells - 1));  // 2^bits >= across_cells
-  const std::uint64_t in_slab = (std::uint64_t{1} << bits) - 1;
+  const int along_bits = std::max(0, bits - kFlatSlab);
+  const std::uint64_t in_slab = (std::uint64_t{1} << along_bits) - 1;
   for (std::size_t k = 0; k < x.size(); ++k) {
     const std::uint64_t c = cell_of(x[k], along);
     const std::uint64_t morton =
         spread_bits(c & in_slab) << 2 | spread_bits(cell_of(x[k], across1)) << 1 | spread_bits(cell_of(x[k], across2));
-    keys[k] = (c >> bits) << (3 * bits) | morton;
+    keys[k] = (c >> along_bits) << (3 * bits) | morton;
   }
   return keys;
 }

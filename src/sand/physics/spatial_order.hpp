@@ -19,10 +19,13 @@
 namespace sand::physics {
 
 /// Sort keys: cells of edge `cell` [cm] (coarser where the system spans more than 2^20 cells);
-/// slabs that cut the longest extent into cubes of 2^b cells, 2^b the smallest power of two
-/// that spans the two shorter extents in cells; key = slab index, then the 3D Morton code of
-/// the cell inside its slab (the long axis the most significant bit of each triple). Monomers
-/// in one cell share a key.
+/// 2^b the smallest power of two that spans the two shorter extents in cells; slabs 2^(b-2)
+/// cells thick cut the longest extent (one cell when b < 2); key = slab index, then the 3D
+/// Morton code of the cell inside its slab (the long axis the most significant bit of each
+/// triple, its bits above b - 2 zero). Monomers in one cell share a key. Slabs a quarter as
+/// thick as wide: wherever two threads' slices meet, it is inside one thin slab, close to a
+/// plane (cubic slabs gave a staircase there; 2 x 1000 pca on two threads, 42.3 -> 40.3 us a
+/// step in the measurement that chose it).
 [[nodiscard]] std::vector<std::uint64_t> spatial_keys(std::span<const Vec3> x, double cell);
 
 }  // namespace sand::physics
