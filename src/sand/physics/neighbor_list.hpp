@@ -5,7 +5,9 @@
 /// closer than `cutoff` is found by scanning the 27 cells around each monomer. The grid is
 /// hashed, so a sparse system (two aggregates far apart, a fragment flying away) costs no
 /// memory for empty space. The result is sorted by (i, j), i < j, so it does not depend on
-/// hashing or thread count.
+/// hashing or thread count. The search may be shared: bin() once, then search() for disjoint
+/// ranges of i on several threads at once; their outputs, concatenated in range order, are the
+/// one-thread list.
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -16,15 +18,26 @@
 
 namespace sand::physics {
 
+using PairList = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
 class NeighborList {
  public:
-  /// Candidate pairs (i < j) with |x_i - x_j| < cutoff, plus every pair in `keep` (sorted,
-  /// unique). The output is sorted by (i, j).
+  /// Bins the monomers x into cells of edge `cutoff` [cm].
+  void bin(std::span<const Vec3> x, double cutoff);
+  /// Candidate pairs (i, j), begin <= i < end, i < j, with |x_i - x_j| < cutoff, plus every
+  /// pair of `keep` (sorted by (i, j), unique) whose i is in the range; sorted by (i, j).
+  /// Reads the bins of the last bin(x, ...) only: several threads may search at once, each
+  /// with its own `out` and `scratch`.
+  void search(std::span<const Vec3> x, std::size_t begin, std::size_t end,
+              std::span<const std::pair<std::uint32_t, std::uint32_t>> keep, PairList& out,
+              std::vector<std::uint32_t>& scratch) const;
+  /// bin() and search() over every monomer, on the calling thread.
   void build(std::span<const Vec3> x, double cutoff, std::span<const std::pair<std::uint32_t, std::uint32_t>> keep,
-             std::vector<std::pair<std::uint32_t, std::uint32_t>>& out);
+             PairList& out);
 
  private:
   CellGrid grid_;
+  double cutoff_ = 0.0;
   std::vector<std::uint32_t> scratch_;
 };
 

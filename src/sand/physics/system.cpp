@@ -73,8 +73,10 @@ struct System::Impl {
   std::vector<std::uint32_t> adj_start, adj;  // CSR: monomer -> 2*pair + side
   std::vector<std::uint32_t> fill;
   std::vector<PairTally> tallies;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> scratch_pairs, keep_pairs;
+  PairList scratch_pairs, keep_pairs;
   NeighborList grid;
+  std::vector<PairList> found;                         // per thread: its range's candidate pairs
+  std::vector<std::vector<std::uint32_t>> search_scratch;  // per thread
   std::unordered_set<std::uint64_t> touched;
 
   EnergyBudget dissipated;  // only the dissipated_* fields are used
@@ -109,6 +111,11 @@ struct System::Impl {
   void refresh_external_views() const;
 
   void rebuild_list();
+  // The rebuild in three parts, so that the team shares the search: begin (one thread: book,
+  // sort, bin), search (every thread, its range of monomers), finish (one thread: the table).
+  void rebuild_begin(int count);
+  void rebuild_search(int id, int count);
+  void rebuild_finish();
   // The step's parts; thread `id` of `count` takes its slice (team.hpp) of chunks or
   // monomers. The flags they return are this thread's: list rebuild needed, non-finite state.
   int pair_loop(bool twist, int id, int count);  // returns this thread's event count
@@ -197,6 +204,12 @@ void System::Impl::refresh_external_views() const {
 }
 
 void System::Impl::rebuild_list() {
+  rebuild_begin(1);
+  rebuild_search(0, 1);
+  rebuild_finish();
+}
+
+void System::Impl::rebuild_begin(int count) {
   book_tallies();  // the chunks change
   // Re-sort every few rebuilds: fragments that fly apart mix monomers across the planes
   // between the threads' slabs. The schedule counts rebuilds only, so it is the same on any
@@ -206,7 +219,21 @@ void System::Impl::rebuild_list() {
   keep_pairs.clear();
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (pairs.active[k]) keep_pairs.emplace_back(pairs.i[k], pairs.j[k]);
-  grid.build(x, cutoff, keep_pairs, scratch_pairs);
+  grid.bin(x, cutoff);
+  found.resize(static_cast<std::size_t>(count));
+  search_scratch.resize(static_cast<std::size_t>(std::max<std::size_t>(search_scratch.size(), found.size())));
+}
+
+void System::Impl::rebuild_search(int id, int count) {
+  const Slice mine = slice(x.size(), id, count);
+  grid.search(x, mine.begin, mine.end, keep_pairs, found[static_cast<std::size_t>(id)],
+              search_scratch[static_cast<std::size_t>(id)]);
+}
+
+void System::Impl::rebuild_finish() {
+  // The threads' lists, in range order, are the one-thread list.
+  scratch_pairs.clear();
+  for (const PairList& part : found) scratch_pairs.insert(scratch_pairs.end(), part.begin(), part.end());
   std::swap(old_pairs, pairs);
   pairs.resize(scratch_pairs.size());
   std::size_t o = 0;
@@ -698,7 +725,7 @@ void System::Impl::find_remote(int id, int count) {
 
 /// The loop of run() as one thread of the team sees it. Phases meet at `barrier`: twice per
 /// step in the common case (after the pair loop; after the reduction fused with the next
-/// drift), once more for a list rebuild, twice more when contacts formed or broke (events
+/// drift), three more for a list rebuild (begin, shared search, finish), twice more when contacts formed or broke (events
 /// are handled by thread 0, in pair order). Each crossing returns the OR of every thread's
 /// flags, so all threads take the same branches.
 std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBarrier& barrier) {
@@ -710,7 +737,11 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
   unsigned flags = barrier.wait(rebuild_here ? kRebuild : 0);
   for (std::uint64_t m = 0; m < n; ++m) {
     if (flags & kRebuild) {
-      if (id == 0) rebuild_list();
+      if (id == 0) rebuild_begin(count);
+      barrier.wait();
+      rebuild_search(id, count);
+      barrier.wait();
+      if (id == 0) rebuild_finish();
       barrier.wait();
       if (prefetch) find_remote(id, count);
     }
