@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -42,6 +43,9 @@
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
 #endif
 
 namespace sand::physics {
@@ -124,7 +128,18 @@ struct System::Impl {
   /// their sums cover), set at each list rebuild for the configured thread count.
   [[nodiscard]] Slice chunk_slice(int id, int count) const;
   void balance_chunks();
+  void update_shares();
   std::vector<std::size_t> chunk_bounds;  // threads + 1 entries
+  // Measured balance: each thread's pair-loop time since the last rebuild (its own cache
+  // line; read by thread 0 after a barrier) and each thread's share of the modelled work. The
+  // cost model (pairs and monomers) misses what makes a pair dear -- the scalar path's slips
+  // and events gather where the aggregates meet -- so the shares follow the clock. Only who
+  // evaluates which chunk changes: every sum keeps its order, the results do not move.
+  struct alignas(64) ThreadClock {
+    std::uint64_t ticks = 0;
+  };
+  std::vector<ThreadClock> loop_ticks;
+  std::vector<double> work_share;
   void reduce_and_kick(bool kick, bool drift_next, int id, int count, int& bad, int& rebuild);
   void drift(int id, int count, int& rebuild);
   void find_remote(int id, int count);
@@ -343,11 +358,38 @@ void System::Impl::balance_chunks() {
     const std::size_t nm = (c + 1 < nchunks ? first_monomer(c + 1) : n) - (c == 0 ? 0 : first_monomer(c));
     cumulative[c + 1] = cumulative[c] + static_cast<double>(np) + 0.6 * static_cast<double>(nm);
   }
+  update_shares();
   std::size_t c = 0;
+  double upto = 0.0;
   for (std::size_t k = 1; k < team; ++k) {
-    const double share = cumulative[nchunks] * static_cast<double>(k) / static_cast<double>(team);
+    upto += work_share[k - 1];
+    const double share = cumulative[nchunks] * upto;
     while (c < nchunks && cumulative[c] < share) ++c;
     chunk_bounds[k] = std::max(c, chunk_bounds[k - 1]);
+  }
+}
+
+void System::Impl::update_shares() {
+  const std::size_t team = work_share.size();  // the configured thread count
+  // Thread k took ticks_k for share_k: its cost per unit share is ticks_k / share_k. New shares
+  // in inverse proportion to those costs equalise the times; half a step towards them, so that
+  // one noisy interval does not swing the split, and none below a tenth of an equal share.
+  double total = 0.0;
+  std::vector<double> speed(team, 0.0);
+  for (std::size_t k = 0; k < team; ++k) {
+    if (loop_ticks[k].ticks == 0) return;  // not measured (a rebuild outside the team)
+    speed[k] = work_share[k] / static_cast<double>(loop_ticks[k].ticks);
+    total += speed[k];
+  }
+  double sum = 0.0;
+  for (std::size_t k = 0; k < team; ++k) {
+    const double target = speed[k] / total;
+    work_share[k] = std::max(0.1 / static_cast<double>(team), 0.5 * (work_share[k] + target));
+    sum += work_share[k];
+  }
+  for (std::size_t k = 0; k < team; ++k) {
+    work_share[k] /= sum;
+    loop_ticks[k].ticks = 0;
   }
 }
 
@@ -572,6 +614,8 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
   s.threads = options.threads;
   s.remote_monomers.resize(static_cast<std::size_t>(options.threads));
   s.remote_pairs.resize(static_cast<std::size_t>(options.threads));
+  s.loop_ticks.assign(static_cast<std::size_t>(options.threads), Impl::ThreadClock{});
+  s.work_share.assign(static_cast<std::size_t>(options.threads), 1.0 / options.threads);
   const DerivedConstants& d = s.dc;
   s.mass = d.mass;
   s.inertia = d.moment_of_inertia;
@@ -723,6 +767,17 @@ void System::Impl::find_remote(int id, int count) {
   }
 }
 
+namespace {
+/// A cheap clock for the balance (cycles where the CPU has a time-stamp counter).
+inline std::uint64_t ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __rdtsc();
+#else
+  return static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+}  // namespace
+
 /// The loop of run() as one thread of the team sees it. Phases meet at `barrier`: twice per
 /// step in the common case (after the pair loop; after the reduction fused with the next
 /// drift), three more for a list rebuild (begin, shared search, finish), twice more when contacts formed or broke (events
@@ -751,7 +806,9 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
         __builtin_prefetch(&w[j]);
       }
     }
+    const std::uint64_t t0 = ticks();
     const int events_here = pair_loop(true, id, count);
+    if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
     const bool events = barrier.wait(events_here ? kEvents : 0) & kEvents;
     const bool last = m + 1 == n;
     const bool fuse = !last && relax_rate == 0.0 && !events;
