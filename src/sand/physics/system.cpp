@@ -74,7 +74,10 @@ struct System::Impl {
   std::vector<Vec3> x, v, w, f, t, x_built;
 
   PairTable pairs, old_pairs;
-  std::vector<std::uint32_t> adj_start, adj;  // CSR: monomer -> 2*pair + side
+  // Per monomer m, its pairs in pair order: first those where it is j (the CSR adj: pair
+  // indices, their i < m), then those where it is i (a contiguous run of the table, which is
+  // sorted by i: pair_start[m] .. pair_start[m + 1]).
+  std::vector<std::uint32_t> adj_start, adj, pair_start;
   std::vector<std::uint32_t> fill;
   std::vector<PairTally> tallies;
   PairList scratch_pairs, keep_pairs;
@@ -270,17 +273,18 @@ void System::Impl::rebuild_finish() {
   // CSR adjacency in pair order: deterministic summation order per monomer.
   const std::size_t n = x.size();
   adj_start.assign(n + 1, 0);
+  pair_start.assign(n + 1, 0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    ++adj_start[pairs.i[k] + 1];
+    ++pair_start[pairs.i[k] + 1];
     ++adj_start[pairs.j[k] + 1];
   }
-  for (std::size_t i = 0; i < n; ++i) adj_start[i + 1] += adj_start[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    adj_start[i + 1] += adj_start[i];
+    pair_start[i + 1] += pair_start[i];
+  }
   adj.resize(adj_start[n]);
   fill.assign(adj_start.begin(), adj_start.end() - 1);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    adj[fill[pairs.i[k]]++] = static_cast<std::uint32_t>(2 * k);
-    adj[fill[pairs.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) adj[fill[pairs.j[k]]++] = static_cast<std::uint32_t>(k);
   balance_chunks();
   x_built = x;
   list_valid = true;
@@ -449,6 +453,7 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
   constexpr std::size_t kBlock = 128;
   const std::uint32_t* as = adj_start.data();
   const std::uint32_t* a = adj.data();
+  const std::uint32_t* ps = pair_start.data();
   const PairForce* pf = pairs.force.data();
   Vec3* xs = x.data();
   Vec3* fs = f.data();
@@ -463,13 +468,17 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
   for (std::size_t b0 = mine.begin; b0 < mine.end; b0 += kBlock) {
     const std::size_t b1 = std::min(mine.end, b0 + kBlock);
     for (std::size_t i = b0; i < b1; ++i) {
+      // In pair order: the pairs where i is the second monomer (-f, t2), then those where it
+      // is the first (+f, t1).
       Vec3 fi{}, ti{};
       for (std::uint32_t e = as[i]; e < as[i + 1]; ++e) {
-        // Branch-free: side 0 (monomer i of the pair) gets +f and t1, side 1 gets -f and t2.
-        const std::uint32_t k = a[e] >> 1, side = a[e] & 1u;
-        const PairForce& pk = pf[k];
-        fi += (1.0 - 2.0 * static_cast<double>(side)) * pk.f;
-        ti += (&pk.t1)[side];
+        const PairForce& pk = pf[a[e]];
+        fi -= pk.f;
+        ti += pk.t2;
+      }
+      for (std::uint32_t k = ps[i]; k < ps[i + 1]; ++k) {
+        fi += pf[k].f;
+        ti += pf[k].t1;
       }
       fs[i] = fi;
       ts[i] = ti;
@@ -760,7 +769,9 @@ void System::Impl::find_remote(int id, int count) {
   }
   for (std::size_t i = ms.begin; i < ms.end; ++i)
     for (std::uint32_t e = adj_start[i]; e < adj_start[i + 1]; ++e)
-      if (outside(adj[e] >> 1, pb, pe)) rp.push_back(adj[e] >> 1);
+      if (outside(adj[e], pb, pe)) rp.push_back(adj[e]);
+  for (std::size_t k = pair_start[ms.begin]; k < pair_start[ms.end]; ++k)
+    if (outside(k, pb, pe)) rp.push_back(static_cast<std::uint32_t>(k));
   for (auto* list : {&rm, &rp}) {
     std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
