@@ -149,6 +149,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
     std::vector<std::size_t> ref_sizes;
     std::vector<double> ref_phi;
     double last_change = sys.time(), last_phi = -1e300;
+    bool phi_ref_valid = false;  // ref_phi measured since the sizes last changed
     const double t_start = sys.time();
     auto largest_phi = [&](const std::vector<int>& lab, const std::vector<std::size_t>& sizes_by_label) {
       std::vector<std::size_t> order(sizes_by_label.size());
@@ -205,8 +206,11 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
         std::vector<std::size_t> sizes = by_label;
         std::sort(sizes.begin(), sizes.end(), std::greater<>());
         if (!settling::same_outcome(sizes, ref_sizes)) {
+          // The phi reference is taken at the first phi check after the sizes stopped
+          // changing, not now: while fragments still come and go (every check, in an
+          // erosion) the phi of the largest three would be measured at each check for nothing.
           ref_sizes = sizes;
-          ref_phi = largest_phi(labels, by_label);
+          phi_ref_valid = false;
           last_phi = sys.time();
           last_change = sys.time();
         } else if (sys.time() - last_phi >= phi_every) {
@@ -215,13 +219,14 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
           bool moved = phi.size() != ref_phi.size();
           for (std::size_t r = 0; !moved && r < phi.size(); ++r)
             moved = std::abs(phi[r] - ref_phi[r]) > settling::kPhiTolerance * ref_phi[r];
-          if (moved) {
+          if (moved && phi_ref_valid) {
             ref_sizes = sizes;
-            ref_phi = phi;
             last_change = sys.time();
           }
+          ref_phi = phi;
+          phi_ref_valid = true;
         }
-        if (sys.time() - last_change >= quiet_window) {
+        if (phi_ref_valid && sys.time() - last_change >= quiet_window) {
           motion = fragment_motion(labels, sys.positions(), sys.velocities(), sys.angular_velocities(), dc.mass,
                                    dc.moment_of_inertia);
           // Only fragments that hold at least 1% of the mass each can change the outcome by meeting.
