@@ -235,6 +235,49 @@ TEST(Settling, PairsThatCanMeetCountOnlyApproachesWithinTheHorizon) {
   EXPECT_EQ(pairs_that_can_meet(close, 0.5, 0.0), 1u);
 }
 
+TEST(Settling, ARecedingFragmentStillInsideAnotherIsHeldWhileItsArmsAreNear) {
+  // Fragment 0: a rod of 11 monomers along x (centre at 5, extent 5); fragment 1: two
+  // monomers above its middle, at y = 2.5 and 4.5 (nearest gap 2.5 centre to centre), moving
+  // away in +y. Contact distance 2.
+  std::vector<Vec3> x;
+  std::vector<int> labels;
+  for (int k = 0; k <= 10; ++k) {
+    x.push_back({static_cast<double>(k), 0, 0});
+    labels.push_back(0);
+  }
+  x.push_back({5, 2.5, 0});
+  x.push_back({5, 4.5, 0});
+  labels.push_back(1);
+  labels.push_back(1);
+  FragmentMotion rod = moving({5, 0, 0}, {0, 0, 0}, 5);
+  FragmentMotion pair = moving({5, 3.5, 0}, {0, 1, 0}, 1);
+  rod.n = 11;
+  pair.n = 2;
+  const std::vector<int> both{0, 1};
+  // Receding at 1: in a window of 0.4 the gap can close by 0.4 < 0.5: free; in 0.6, held.
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{rod, pair}, both, 2.0, 0.4), 0u);
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{rod, pair}, both, 2.0, 0.6), 1u);
+  // The rod's spin (0.2 rad per unit time at extent 5) adds 1 to the closing speed: 0.3 holds it.
+  FragmentMotion spinning = rod;
+  spinning.spin = {0, 0, 0.2};
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{spinning, pair}, both, 2.0, 0.3), 1u);
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{spinning, pair}, both, 2.0, 0.2), 0u);
+  // Only the listed fragments count.
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{rod, pair}, std::vector<int>{0}, 2.0, 1.0),
+            0u);
+  // Approaching pairs are the straight-line test's, not this one's.
+  FragmentMotion coming = pair;
+  coming.velocity = {0, -1, 0};
+  EXPECT_EQ(receding_pairs_in_reach(labels, x, std::vector<FragmentMotion>{rod, coming}, both, 2.0, 1.0), 0u);
+  // Extents apart (the pair moved to y = 20): free whatever the window.
+  std::vector<Vec3> far = x;
+  far[11].y = 19.0;
+  far[12].y = 21.0;
+  FragmentMotion gone = moving({5, 20, 0}, {0, 1, 0}, 1);
+  gone.n = 2;
+  EXPECT_EQ(receding_pairs_in_reach(labels, far, std::vector<FragmentMotion>{rod, gone}, both, 2.0, 3.0), 0u);
+}
+
 TEST(Settling, BodyFramePhiDoesNotChangeWhenTheFragmentTurns) {
   const double a = 1.0;
   std::vector<Vec3> x = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {4, 2, 0}, {4, 2, 2}, {6, 2, 2}, {1, 1.7, 0.3}};

@@ -231,12 +231,22 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
                                    dc.moment_of_inertia);
           // Only fragments that hold at least 1% of the mass each can change the outcome by meeting.
           std::vector<FragmentMotion> large;
-          for (const auto& f : motion)
-            if (static_cast<double>(f.n) >= settling::kLargeFraction * static_cast<double>(n)) large.push_back(f);
+          std::vector<int> large_labels;
+          for (std::size_t c = 0; c < motion.size(); ++c) {
+            if (static_cast<double>(motion[c].n) < settling::kLargeFraction * static_cast<double>(n)) continue;
+            large.push_back(motion[c]);
+            large_labels.push_back(static_cast<int>(c));
+          }
           const double horizon = std::max(0.0, max_time - t);
           const std::size_t meet_now = pairs_that_can_meet(large, contact_distance, horizon);
           pairs_meeting_later = pairs_that_can_meet(large, contact_distance, 1e300) - meet_now;
-          if (meet_now == 0) {
+          // Receding pairs still inside each other's extent: held while their nearest monomers
+          // are within what their motion can close in a quiet window.
+          const std::size_t entangled =
+              meet_now == 0 ? receding_pairs_in_reach(labels, sys.positions(), motion, large_labels, contact_distance,
+                                                      quiet_window)
+                            : 0;
+          if (meet_now == 0 && entangled == 0) {
             settle_reason = "settled: fragment masses and the largest fragments' phi unchanged for the quiet window, "
                             "no two large fragments can meet before the time limit";
             break;

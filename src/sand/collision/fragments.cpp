@@ -6,6 +6,7 @@
 
 #include "sand/aggregate/structure.hpp"
 #include "sand/aggregate/union_find.hpp"
+#include "sand/core/cell_grid.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -55,6 +56,7 @@ std::vector<FragmentMotion> fragment_motion(std::span<const int> labels, std::sp
   for (std::size_t c = 0; c < f.size(); ++c) {
     // Rigid rotation energy 1/2 L . I^-1 L; a lone monomer's spin is its own rigid rotation.
     const Eigen::Vector3d w = inertia[c].ldlt().solve(angular[c]);
+    f[c].spin = {w.x(), w.y(), w.z()};
     const double rigid = 0.5 * angular[c].dot(w);
     f[c].internal_kinetic = std::max(0.0, kinetic[c] - rigid);
   }
@@ -97,6 +99,49 @@ std::size_t pairs_that_can_meet(std::span<const FragmentMotion> fragments, doubl
       if (disc < 0.0) continue;  // they pass farther apart
       const double t_enter = (-approach - std::sqrt(disc)) / v2;
       if (t_enter <= horizon) ++count;
+    }
+  }
+  return count;
+}
+
+std::size_t receding_pairs_in_reach(std::span<const int> labels, std::span<const Vec3> x,
+                                    std::span<const FragmentMotion> motion, std::span<const int> which,
+                                    double contact_distance, double window) {
+  std::size_t count = 0;
+  std::vector<std::uint32_t> members_a, members_b;
+  CellGrid grid;
+  for (std::size_t p = 0; p < which.size(); ++p) {
+    for (std::size_t q = p + 1; q < which.size(); ++q) {
+      const FragmentMotion& a = motion[static_cast<std::size_t>(which[p])];
+      const FragmentMotion& b = motion[static_cast<std::size_t>(which[q])];
+      const Vec3 dx = a.centre - b.centre;
+      const Vec3 dv = a.velocity - b.velocity;
+      const double reach = a.extent + b.extent + contact_distance;
+      if (dot(dx, dv) < 0.0 || norm2(dx) > reach * reach) continue;  // approaching (the other test) or apart
+      const double closing = norm(dv) + norm(a.spin) * a.extent + norm(b.spin) * b.extent;  // [cm/s]
+      const double within = contact_distance + closing * window;
+      if (within >= reach + a.extent + b.extent) {  // every monomer pair is that close
+        ++count;
+        continue;
+      }
+      // Is any monomer of b within `within` of a monomer of a? A grid of a's monomers, cells of
+      // that edge; b's monomers look in the 27 cells around them.
+      members_a.clear();
+      members_b.clear();
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] == which[p]) members_a.push_back(static_cast<std::uint32_t>(i));
+        if (labels[i] == which[q]) members_b.push_back(static_cast<std::uint32_t>(i));
+      }
+      grid.reset(within);
+      grid.reserve(members_a.size());
+      for (const std::uint32_t i : members_a) grid.insert(i, x[i]);
+      const double w2 = within * within;
+      bool near = false;
+      for (std::size_t k = 0; k < members_b.size() && !near; ++k) {
+        const Vec3 xb = x[members_b[k]];
+        grid.for_each_near(xb, [&](std::uint32_t i) { near = near || norm2(x[i] - xb) < w2; });
+      }
+      count += near;
     }
   }
   return count;

@@ -24,6 +24,7 @@ struct FragmentMotion {
   Vec3 velocity;                 // centre-of-mass velocity [cm/s]
   double internal_kinetic = 0;   // kinetic energy in the frame co-moving and co-rotating with it [erg]
   double extent = 0;             // largest distance of a member's centre from the centre of mass [cm]
+  Vec3 spin;                     // rigid-body angular velocity, I^-1 L about the centre of mass [rad/s]
 };
 
 /// Centre of mass, velocity and internal kinetic energy (total minus translation minus rigid
@@ -43,6 +44,17 @@ struct FragmentMotion {
 /// all_receding). 0 means no two fragments can meet before then.
 [[nodiscard]] std::size_t pairs_that_can_meet(std::span<const FragmentMotion> fragments, double contact_distance,
                                               double horizon);
+
+/// Number of pairs among the fragments `which` (labels, e.g. the large ones) that recede
+/// ((x_a - x_b) . (v_a - v_b) >= 0) while their extents still overlap, and whose nearest
+/// monomers (centres x, labelled by `labels`) are closer than contact_distance plus what the
+/// pair's rigid motion can close in `window` [s]: |v_a - v_b| + |spin_a| extent_a + |spin_b|
+/// extent_b, times the window. A fluffy fragment's arms can catch a smaller one that leaves
+/// through them (docs/collision.md), which the straight-line test of pairs_that_can_meet
+/// cannot see. `motion` is fragment_motion's result for the same labels.
+[[nodiscard]] std::size_t receding_pairs_in_reach(std::span<const int> labels, std::span<const Vec3> x,
+                                                  std::span<const FragmentMotion> motion, std::span<const int> which,
+                                                  double contact_distance, double window);
 
 /// A filling factor phi = N (a / R_sigma)^3 of a fragment that does not change when the fragment
 /// turns: sigma is averaged over `directions` fixed in its principal-axes frame. For the
