@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -58,20 +59,23 @@ TEST(SpatialOrder, ALongSystemIsCutIntoSlabsAlongItsLongestAxis) {
   for (int i = 0; i < 64; ++i)
     for (int j = 0; j < 8; ++j)
       for (int k = 0; k < 8; ++k) x.push_back({i + 0.5, j + 0.5, k + 0.5});
+  // Cell (i, j, k) of point m, along x.
+  auto cell = [&](std::size_t m) {
+    return std::array<std::uint64_t, 3>{static_cast<std::uint64_t>(x[m].x), static_cast<std::uint64_t>(x[m].y),
+                                        static_cast<std::uint64_t>(x[m].z)};
+  };
   const auto keys = spatial_keys(x, 1.0);
   for (std::size_t m = 0; m < x.size(); ++m) {
-    const auto i = static_cast<std::uint64_t>(x[m].x), j = static_cast<std::uint64_t>(x[m].y),
-               k = static_cast<std::uint64_t>(x[m].z);
+    const auto [i, j, k] = cell(m);
     EXPECT_EQ(keys[m], expected_key(i, j, k, 3)) << m;
   }
-  // The longest axis is found whichever it is: the same points with x and z swapped.
+  // The longest axis is found whichever it is: the same points with x and z swapped (along =
+  // z, then (z + 1) % 3 = x, then y).
   std::vector<Vec3> swapped;
   for (const Vec3& p : x) swapped.push_back({p.z, p.y, p.x});
   const auto keys_z = spatial_keys(swapped, 1.0);
   for (std::size_t m = 0; m < x.size(); ++m) {
-    const auto i = static_cast<std::uint64_t>(x[m].x), j = static_cast<std::uint64_t>(x[m].y),
-               k = static_cast<std::uint64_t>(x[m].z);
-    // along = z, then (z + 1) % 3 = x, then y
+    const auto [i, j, k] = cell(m);
     EXPECT_EQ(keys_z[m], expected_key(i, k, j, 3)) << m;
   }
   // A system two cells across: slabs one cell thick, i.e. a sort along x, then (y, z).

@@ -239,7 +239,7 @@ void System::Impl::rebuild_begin(int count) {
     if (pairs.active[k]) keep_pairs.emplace_back(pairs.i[k], pairs.j[k]);
   grid.bin(x, cutoff);
   found.resize(static_cast<std::size_t>(count));
-  search_scratch.resize(static_cast<std::size_t>(std::max<std::size_t>(search_scratch.size(), found.size())));
+  if (search_scratch.size() < found.size()) search_scratch.resize(found.size());
 }
 
 void System::Impl::rebuild_search(int id, int count) {
@@ -378,16 +378,15 @@ void System::Impl::update_shares() {
   // Thread k took ticks_k for share_k: its cost per unit share is ticks_k / share_k. New shares
   // in inverse proportion to those costs equalise the times; half a step towards them, so that
   // one noisy interval does not swing the split, and none below a tenth of an equal share.
+  auto speed = [&](std::size_t k) { return work_share[k] / static_cast<double>(loop_ticks[k].ticks); };
   double total = 0.0;
-  std::vector<double> speed(team, 0.0);
   for (std::size_t k = 0; k < team; ++k) {
     if (loop_ticks[k].ticks == 0) return;  // not measured (a rebuild outside the team)
-    speed[k] = work_share[k] / static_cast<double>(loop_ticks[k].ticks);
-    total += speed[k];
+    total += speed(k);
   }
   double sum = 0.0;
   for (std::size_t k = 0; k < team; ++k) {
-    const double target = speed[k] / total;
+    const double target = speed(k) / total;
     work_share[k] = std::max(0.1 / static_cast<double>(team), 0.5 * (work_share[k] + target));
     sum += work_share[k];
   }
@@ -484,21 +483,14 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
       ts[i] = ti;
     }
     if (!kick) continue;
-    if (drift_next) {
-      for (std::size_t i = b0; i < b1; ++i) {
-        vk[i] += hm * fs[i];
-        wk[i] += hi * ts[i];
-        bad_here |= any_non_finite(vk[i], wk[i], xs[i]);
-        kick_drift.move(xs[i], vk[i], wk[i], fs[i], ts[i]);
-      }
-      for (std::size_t i = b0; i < b1; ++i) rebuild_here |= kick_drift.moved_far(xs[i], xb[i]);
-    } else {
-      for (std::size_t i = b0; i < b1; ++i) {
-        vk[i] += hm * fs[i];
-        wk[i] += hi * ts[i];
-        bad_here |= any_non_finite(vk[i], wk[i], xs[i]);
-      }
+    for (std::size_t i = b0; i < b1; ++i) {
+      vk[i] += hm * fs[i];
+      wk[i] += hi * ts[i];
+      bad_here |= any_non_finite(vk[i], wk[i], xs[i]);
     }
+    if (!drift_next) continue;
+    for (std::size_t i = b0; i < b1; ++i) kick_drift.move(xs[i], vk[i], wk[i], fs[i], ts[i]);
+    for (std::size_t i = b0; i < b1; ++i) rebuild_here |= kick_drift.moved_far(xs[i], xb[i]);
   }
   bad = bad_here;
   if (drift_next) rebuild = rebuild_here;
@@ -791,8 +783,8 @@ inline std::uint64_t ticks() {
 
 /// The loop of run() as one thread of the team sees it. Phases meet at `barrier`: twice per
 /// step in the common case (after the pair loop; after the reduction fused with the next
-/// drift), three more for a list rebuild (begin, shared search, finish), twice more when contacts formed or broke (events
-/// are handled by thread 0, in pair order). Each crossing returns the OR of every thread's
+/// drift), three more for a list rebuild (begin, shared search, finish), twice more when
+/// contacts formed or broke (events are handled by thread 0, in pair order). Each crossing returns the OR of every thread's
 /// flags, so all threads take the same branches.
 std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBarrier& barrier) {
   constexpr unsigned kRebuild = 1, kBad = 2, kEvents = 4;
