@@ -217,6 +217,34 @@ TEST(System, RunOfNStepsIsNStepsOfOne) {
   }
 }
 
+TEST(System, TwoThreadsGiveTheBitsOfOneThroughEventsAndRebuilds) {
+  // The domain mode (threads > 1): each thread evaluates private copies of the pairs at its
+  // boundary, moves its monomers speculatively and, in a step with a contact event anywhere,
+  // moves the event monomers again from their saved state. Blocks of 10 steps put events
+  // inside blocks (the speculative path), at their ends (the last step's path) and across list
+  // rebuilds; every block must leave the bits of one thread. A redo that rounds differently
+  // (a second compiled copy of the event arithmetic did, by contracting a multiply-add) shows
+  // up here within a few thousand steps.
+  EngineOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  System a = make_collision(Material{}, one, 300, 300.0, 0.3, 5);
+  System b = make_collision(Material{}, two, 300, 300.0, 0.3, 5);
+  for (int block = 0; block < 1000; ++block) {
+    a.run(10);
+    b.run(10);
+    bool same = a.contacts_made() == b.contacts_made() && a.contacts_broken() == b.contacts_broken();
+    for (std::size_t i = 0; i < a.size() && same; ++i)
+      same = a.positions()[i] == b.positions()[i] && a.velocities()[i] == b.velocities()[i] &&
+             a.angular_velocities()[i] == b.angular_velocities()[i];
+    ASSERT_TRUE(same) << "the two runs part at step " << a.step_count();
+  }
+  EXPECT_GT(a.contacts_made(), 100u);  // the clusters met: many events, in and at the ends of blocks
+  EXPECT_GT(a.contacts_broken(), 50u);
+  EXPECT_EQ(a.energy().total(), b.energy().total());
+  EXPECT_EQ(a.energy().dissipated_rolling, b.energy().dissipated_rolling);
+}
+
 // --- the physics validations (tests/physics budget: these are the slow part) ---------------
 
 void expect_all_pass(const std::vector<ValidationResult>& rs) {

@@ -22,6 +22,7 @@
 #include "sand/physics/system.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -57,7 +58,52 @@ namespace {
 constexpr std::size_t kChunk = 32;
 static_assert(kChunk % batch::kWidth == 0);
 
+/// The monomer state one thread reads and writes: in the shared mode and on thread 0 the
+/// global arrays; on the other threads of the domain mode their own copies.
+struct StateView {
+  Vec3* x;
+  Vec3* v;
+  Vec3* w;
+};
+
+/// A monomer's state as its owner sends it to a thread whose pairs read it.
+struct GhostState {
+  Vec3 x, v, w;
+};
+
+// Terms of a boundary monomer's force sum: which table, which side (bits above the index).
+constexpr std::uint32_t kGhostTerm = 1u << 31, kSecondTerm = 1u << 30, kTermIndex = kSecondTerm - 1;
+constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
+
 }  // namespace
+
+/// One thread's domain in the domain mode (run_domain): the monomers it owns and moves, the
+/// pair chunks it evaluates, and what it needs of the others. A pair of another thread's chunks
+/// that touches an own monomer is a ghost pair: this thread evaluates a private copy of it
+/// (same state, same inputs, same path, so the same bits) and sums its force itself, so no
+/// force crosses between cores. Monomers of other threads that its pairs read are ghost
+/// monomers: their owners send their x, v, w once per step into this domain's inbox (double
+/// buffered by step parity, so one barrier per step suffices), and this thread copies them
+/// into its own full-length arrays, which its pairs then read like any other monomer.
+struct Domain {
+  StateView state{};
+  std::vector<Vec3> px, pv, pw;  // threads > 0: own copy of the state (own and ghost entries current)
+  Slice monomers{0, 0}, chunks{0, 0};
+  PairTable ghost;               // the ghost pairs: [0, ghost_batch) the batch path (padded), the rest scalar
+  std::size_t ghost_batch = 0;
+  std::vector<std::uint32_t> ghost_src;  // main-table index of each ghost pair (kNoPair: padding)
+  // Own monomers with a ghost pair, ascending, and their sums' terms in pair order (CSR).
+  std::vector<std::uint32_t> special, special_start, special_terms;
+  std::vector<std::uint32_t> need;                // ghost monomers, ascending
+  std::array<std::vector<GhostState>, 2> inbox;   // their states, by step parity; written by owners
+  /// An own monomer in a contact event this step: its state before the speculative kicks.
+  struct Saved {
+    std::uint32_t i;
+    Vec3 x, v, w, built;
+  };
+  std::vector<Saved> saved;
+  std::vector<std::uint32_t> scratch;
+};
 
 struct System::Impl {
   Material material;
@@ -125,7 +171,13 @@ struct System::Impl {
   void rebuild_finish();
   // The step's parts; thread `id` of `count` takes its slice (team.hpp) of chunks or
   // monomers. The flags they return are this thread's: list rebuild needed, non-finite state.
-  int pair_loop(bool twist, int id, int count);  // returns this thread's event count
+  [[nodiscard]] bool batched(bool twist) const { return twist && cp.damp_coef == 0.0; }
+  /// Evaluates pairs [begin, end) of `tab` (the batch in SIMD groups from `begin`, the rest
+  /// and the lanes it hands back by the scalar law), reading monomers from `st`.
+  void evaluate_range(PairTable& tab, std::size_t begin, std::size_t end, bool twist, bool use_batch,
+                      const StateView& st, PairTally& tally) const;
+  int pair_loop(bool twist, Slice chunks, const StateView& st);  // returns the chunks' event count
+  [[nodiscard]] StateView global_state() { return {x.data(), v.data(), w.data()}; }
   [[nodiscard]] Slice monomer_slice(int id, int count) const;
   /// Thread `id`'s pair chunks: equal shares of the estimated work (pairs and the monomers
   /// their sums cover), set at each list rebuild for the configured thread count.
@@ -143,14 +195,28 @@ struct System::Impl {
   };
   std::vector<ThreadClock> loop_ticks;
   std::vector<double> work_share;
-  void reduce_and_kick(bool kick, bool drift_next, int id, int count, int& bad, int& rebuild);
-  void drift(int id, int count, int& rebuild);
+  void reduce_and_kick(bool kick, bool drift_next, Slice mine, const StateView& st, const Domain* dom, int& bad,
+                       int& rebuild);
+  void drift(Slice mine, const StateView& st, int& rebuild);
   void find_remote(int id, int count);
   /// Runs n steps as thread `id` of `count`; returns the steps done (fewer only when the
   /// state stopped being finite, which sets `non_finite`).
   std::uint64_t run_team(std::uint64_t n, int id, int count, SpinBarrier& barrier);
+  // The domain mode (threads > 1, no relaxation damping): see Domain and run_domain.
+  std::vector<Domain> domains;
+  std::uint64_t run_domain(std::uint64_t n, int id, int count, SpinBarrier& barrier);
+  void build_domain(int id, int count);
+  void sync_in(int id);   // own entries and ghosts from the global arrays (threads > 0)
+  void sync_out(int id);  // own entries to the global arrays (threads > 0)
+  void pack(int id, int count, unsigned parity);
+  void unpack(int id, unsigned parity);
+  void save_event_monomers(int id, bool events_here, bool ghost_events);
+  void redo_kick(int count);
+  void redo_drift(int count, int& rebuild);
+  [[nodiscard]] StateView& owner_state(std::uint32_t i, int count);
   void book_tallies();
-  void process_events(bool correct_events);
+  /// The events of this step in pair order (count > 0: the domain mode's owners hold the state).
+  void process_events(bool correct_events, int count = 0);
   void relax();
   [[noreturn]] void report_non_finite() const;
 };
@@ -290,46 +356,49 @@ void System::Impl::rebuild_finish() {
   list_valid = true;
 }
 
-int System::Impl::pair_loop(bool twist, int id, int count) {
-  const std::size_t np = pairs.size();
+// Not inlined: the main table and the ghost copies must be evaluated by one compiled body (a
+// second inlined copy could contract its multiply-adds differently and break the bitwise
+// agreement of a ghost pair with its original).
+[[gnu::noinline]] void System::Impl::evaluate_range(PairTable& tab, std::size_t begin, std::size_t end, bool twist, bool use_batch,
+                                  const StateView& st, PairTally& tally) const {
   const ContactParams& p = cp;
-  PairTable& tab = pairs;
-  PairTally* tl = tallies.data();
-  const Vec3* xs = x.data();
-  const Vec3* ws = w.data();
-  const Vec3* vs = v.data();
+  const Vec3* xs = st.x;
+  const Vec3* ws = st.w;
+  const Vec3* vs = st.v;
   const double m = mass, inert = inertia;
-  // The batched kernel covers the common case; the scalar reference everything else
-  // (initial evaluation, damping, and the lanes the batch hands back).
-  const bool batched = twist && p.damp_coef == 0.0;
-  auto scalar = [&](std::size_t k, PairTally& tally) {
-    PairState st = tab.load(k);
+  auto scalar = [&](std::size_t k) {
+    PairState ps = tab.load(k);
     PairForce out = tab.load_force(k);
-    evaluate_pair(p, st, xs[st.i], xs[st.j], vs[st.i], vs[st.j], ws[st.i], ws[st.j], m, inert, twist, out, tally);
-    tab.store_state(k, st);
+    evaluate_pair(p, ps, xs[ps.i], xs[ps.j], vs[ps.i], vs[ps.j], ws[ps.i], ws[ps.j], m, inert, twist, out, tally);
+    tab.store_state(k, ps);
     tab.store_force(k, out);
   };
-  const Slice mine = chunk_slice(id, count);
-  int events = 0;
-  for (std::size_t c = mine.begin; c < mine.end; ++c) {
-    PairTally tally;
-    const std::size_t begin = c * kChunk, end = std::min(np, begin + kChunk);
-    std::size_t k = begin;
-    if (batched) {
-      batch::RollSlips slips;
-      for (; k + batch::kWidth <= end; k += batch::kWidth) {
-        const unsigned rest = batch::evaluate(p, tab, k, xs, ws, slips);
-        // The lanes handed back and the rolling slips booked, in pair order.
-        for (unsigned todo = rest | slips.lanes; todo != 0; todo &= todo - 1) {
-          const auto l = static_cast<unsigned>(std::countr_zero(todo));
-          if ((rest >> l) & 1u)
-            scalar(k + l, tally);
-          else
-            tally.rolling += slips.energy[l];
-        }
+  std::size_t k = begin;
+  if (use_batch) {
+    batch::RollSlips slips;
+    for (; k + batch::kWidth <= end; k += batch::kWidth) {
+      const unsigned rest = batch::evaluate(p, tab, k, xs, ws, slips);
+      // The lanes handed back and the rolling slips booked, in pair order.
+      for (unsigned todo = rest | slips.lanes; todo != 0; todo &= todo - 1) {
+        const auto l = static_cast<unsigned>(std::countr_zero(todo));
+        if ((rest >> l) & 1u)
+          scalar(k + l);
+        else
+          tally.rolling += slips.energy[l];
       }
     }
-    for (; k < end; ++k) scalar(k, tally);
+  }
+  for (; k < end; ++k) scalar(k);
+}
+
+int System::Impl::pair_loop(bool twist, Slice chunks, const StateView& st) {
+  const std::size_t np = pairs.size();
+  PairTally* tl = tallies.data();
+  int events = 0;
+  for (std::size_t c = chunks.begin; c < chunks.end; ++c) {
+    PairTally tally;
+    const std::size_t begin = c * kChunk, end = std::min(np, begin + kChunk);
+    evaluate_range(pairs, begin, end, twist, batched(twist), st, tally);
     // Energies accumulate per chunk over steps (booked by book_tallies); event counts are
     // this step's.
     PairTally& acc = tl[c];
@@ -442,42 +511,68 @@ inline int any_non_finite(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 }  // namespace
 
-SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, int id, int count, int& bad,
-                                                    int& rebuild) {
+SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, Slice mine, const StateView& st,
+                                                    const Domain* dom, int& bad, int& rebuild) {
   // Per-monomer sum over its pairs in CSR order; with `kick` the second half kick and the
   // finiteness check; with `drift_next` also the next step's first half kick, drift and list
   // check (the same force kicks twice: v += dt F/m in one pass). Blocks of monomers: first
   // the sums (a gather), then the kicks as plain loops over the block that the compiler
-  // vectorises, the block's forces still in L1.
+  // vectorises, the block's forces still in L1. In the domain mode a monomer with a ghost
+  // pair sums its domain's list of terms instead: the same pairs in the same order, the
+  // ghost pairs' forces from the domain's private copies.
   constexpr std::size_t kBlock = 128;
   const std::uint32_t* as = adj_start.data();
   const std::uint32_t* a = adj.data();
   const std::uint32_t* ps = pair_start.data();
   const PairForce* pf = pairs.force.data();
-  Vec3* xs = x.data();
+  Vec3* xs = st.x;
   Vec3* fs = f.data();
   Vec3* ts = t.data();
-  Vec3* vk = v.data();
-  Vec3* wk = w.data();
+  Vec3* vk = st.v;
+  Vec3* wk = st.w;
   const Vec3* xb = x_built.data();
   const double hm = 0.5 * dt * inv_mass, hi = 0.5 * dt * inv_inertia;
   const KickDrift kick_drift{hm, hi, dt, 0.25 * skin * skin};
   int bad_here = 0, rebuild_here = 0;
-  const Slice mine = monomer_slice(id, count);
+  // The boundary monomers, ascending, and the cursor of the next one.
+  const std::size_t n_special = dom ? dom->special.size() : 0;
+  const std::uint32_t* special = dom ? dom->special.data() : nullptr;
+  const std::uint32_t* sp_start = dom ? dom->special_start.data() : nullptr;
+  const std::uint32_t* sp_terms = dom ? dom->special_terms.data() : nullptr;
+  const PairForce* gf = dom ? dom->ghost.force.data() : nullptr;
+  std::size_t cursor = 0;
+  while (cursor < n_special && special[cursor] < mine.begin) ++cursor;
+  std::size_t next_special = cursor < n_special ? special[cursor] : std::numeric_limits<std::size_t>::max();
   for (std::size_t b0 = mine.begin; b0 < mine.end; b0 += kBlock) {
     const std::size_t b1 = std::min(mine.end, b0 + kBlock);
     for (std::size_t i = b0; i < b1; ++i) {
       // In pair order: the pairs where i is the second monomer (-f, t2), then those where it
       // is the first (+f, t1).
       Vec3 fi{}, ti{};
-      for (std::uint32_t e = as[i]; e < as[i + 1]; ++e) {
-        const PairForce& pk = pf[a[e]];
-        fi -= pk.f;
-        ti += pk.t2;
-      }
-      for (std::uint32_t k = ps[i]; k < ps[i + 1]; ++k) {
-        fi += pf[k].f;
-        ti += pf[k].t1;
+      if (i == next_special) {
+        for (std::uint32_t e = sp_start[cursor]; e < sp_start[cursor + 1]; ++e) {
+          const std::uint32_t term = sp_terms[e];
+          const PairForce& pk = (term & kGhostTerm) ? gf[term & kTermIndex] : pf[term & kTermIndex];
+          if (term & kSecondTerm) {
+            fi -= pk.f;
+            ti += pk.t2;
+          } else {
+            fi += pk.f;
+            ti += pk.t1;
+          }
+        }
+        ++cursor;
+        next_special = cursor < n_special ? special[cursor] : std::numeric_limits<std::size_t>::max();
+      } else {
+        for (std::uint32_t e = as[i]; e < as[i + 1]; ++e) {
+          const PairForce& pk = pf[a[e]];
+          fi -= pk.f;
+          ti += pk.t2;
+        }
+        for (std::uint32_t k = ps[i]; k < ps[i + 1]; ++k) {
+          fi += pf[k].f;
+          ti += pf[k].t1;
+        }
       }
       fs[i] = fi;
       ts[i] = ti;
@@ -496,12 +591,11 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
   if (drift_next) rebuild = rebuild_here;
 }
 
-SAND_NO_CONTRACT void System::Impl::drift(int id, int count, int& rebuild) {
+SAND_NO_CONTRACT void System::Impl::drift(Slice mine, const StateView& st, int& rebuild) {
   const KickDrift kick_drift{0.5 * dt * inv_mass, 0.5 * dt * inv_inertia, dt, 0.25 * skin * skin};
   int rebuild_here = 0;
-  const Slice mine = monomer_slice(id, count);
-  for (std::size_t i = mine.begin; i < mine.end; ++i) kick_drift.move(x[i], v[i], w[i], f[i], t[i]);
-  for (std::size_t i = mine.begin; i < mine.end; ++i) rebuild_here |= kick_drift.moved_far(x[i], x_built[i]);
+  for (std::size_t i = mine.begin; i < mine.end; ++i) kick_drift.move(st.x[i], st.v[i], st.w[i], f[i], t[i]);
+  for (std::size_t i = mine.begin; i < mine.end; ++i) rebuild_here |= kick_drift.moved_far(st.x[i], x_built[i]);
   rebuild = rebuild_here;
 }
 
@@ -516,7 +610,13 @@ void System::Impl::book_tallies() {
   }
 }
 
-void System::Impl::process_events(bool correct_events) {
+// Not inlined, for the same reason as evaluate_range: one body for both modes.
+[[gnu::noinline]] void System::Impl::process_events(bool correct_events, int count) {
+  // Monomer i's current position and velocity: the global arrays, or (count > 0, the domain
+  // mode) its owner's arrays. One function for both, so that the two compile to the same
+  // arithmetic.
+  auto pos = [&](std::uint32_t i) -> const Vec3& { return count > 0 ? owner_state(i, count).x[i] : x[i]; };
+  auto vel = [&](std::uint32_t i) -> Vec3& { return count > 0 ? owner_state(i, count).v[i] : v[i]; };
   for (std::size_t c = 0; c < tallies.size(); ++c) {
     if (tallies[c].events() == 0) continue;
     const std::size_t end = std::min(pairs.size(), (c + 1) * kChunk);
@@ -525,15 +625,17 @@ void System::Impl::process_events(bool correct_events) {
       const std::uint32_t ev = pairs.event[k];
       pairs.event[k] = 0;
       const std::uint32_t i = pairs.i[k], j = pairs.j[k];
-      const Vec3 nc = normalized(x[i] - x[j]);
+      const Vec3 nc = normalized(pos(i) - pos(j));
+      Vec3& vi = vel(i);
+      Vec3& vj = vel(j);
       if (opt.event_energy_correction && correct_events) {
         // Energy made up at an event whose pair moves too slowly to give it back is carried
         // over and taken at the next events that can pay it (events are processed in pair
         // order by one thread, so this does not depend on the thread count).
         const double want = pairs.event_energy[k] + event_residual;
-        const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, want);
-        v[i] += imp.dv1;
-        v[j] += imp.dv2;
+        const first_contact::Impulse imp = first_contact::remove_normal_energy(vi, vj, nc, mass, want);
+        vi += imp.dv1;
+        vj += imp.dv2;
         event_residual = want - imp.dissipated;
       }
       if (ev != kCreated) {
@@ -543,16 +645,16 @@ void System::Impl::process_events(bool correct_events) {
           // separating normal motion holds less cannot pay: its normal motion is reversed (no
           // energy change, an impulse along n_c), so it falls back into contact and loses the
           // JKR cycle again -- the contact has not broken (break-scaled, docs/contact-models.md).
-          const double u = dot(v[i] - v[j], nc);
+          const double u = dot(vi - vj, nc);
           if (0.25 * mass * u * u >= model.break_extra && u > 0.0) {
-            const first_contact::Impulse imp = first_contact::remove_normal_energy(v[i], v[j], nc, mass, model.break_extra);
-            v[i] += imp.dv1;
-            v[j] += imp.dv2;
+            const first_contact::Impulse imp = first_contact::remove_normal_energy(vi, vj, nc, mass, model.break_extra);
+            vi += imp.dv1;
+            vj += imp.dv2;
             dissipated.dissipated_breaking_extra += imp.dissipated;
           } else {
             const Vec3 dv = (u > 0.0 ? -u : 0.0) * nc;  // reverse the separating motion
-            v[i] += dv;
-            v[j] -= dv;
+            vi += dv;
+            vj -= dv;
             ++refused;
           }
         }
@@ -561,9 +663,9 @@ void System::Impl::process_events(bool correct_events) {
       ++made;
       const bool first = touched.insert(touch_key(i, j)).second;
       if (model.first_contact > 0.0 && (first || model.every_contact)) {
-        const first_contact::Impulse imp = first_contact::apply(v[i], v[j], nc, mass, model.first_contact);
-        v[i] += imp.dv1;
-        v[j] += imp.dv2;
+        const first_contact::Impulse imp = first_contact::apply(vi, vj, nc, mass, model.first_contact);
+        vi += imp.dv1;
+        vj += imp.dv2;
         dissipated.dissipated_first_contact += imp.dissipated;
       }
     }
@@ -711,8 +813,8 @@ void System::run(std::uint64_t n) {
   if (!s.list_valid) s.rebuild_list();
   if (!s.forces_valid) {
     int ignored = 0;
-    s.pair_loop(false, 0, 1);
-    s.reduce_and_kick(false, false, 0, 1, ignored, ignored);
+    s.pair_loop(false, Slice{0, s.tallies.size()}, s.global_state());
+    s.reduce_and_kick(false, false, Slice{0, s.x.size()}, s.global_state(), nullptr, ignored, ignored);
     s.process_events(false);
     s.forces_valid = true;
   }
@@ -721,13 +823,18 @@ void System::run(std::uint64_t n) {
 #ifdef _OPENMP
   if (s.threads > 1) {
     SpinBarrier barrier(1);
+    s.domains.resize(static_cast<std::size_t>(s.threads));
 #pragma omp parallel num_threads(s.threads)
     {
       // The team may be smaller than asked (nested parallelism, thread limits): the barrier
       // counts the threads there are.
 #pragma omp single
       barrier = SpinBarrier(omp_get_num_threads());
-      const std::uint64_t mine = s.run_team(n, omp_get_thread_num(), omp_get_num_threads(), barrier);
+      // The domain mode unless relaxation damping is on (its loss is one sum over all
+      // monomers each step, which the shared mode keeps in the global arrays).
+      const int id = omp_get_thread_num(), count = omp_get_num_threads();
+      const std::uint64_t mine =
+          count > 1 && s.relax_rate == 0.0 ? s.run_domain(n, id, count, barrier) : s.run_team(n, id, count, barrier);
       if (omp_get_thread_num() == 0) done = mine;
     }
   } else
@@ -791,7 +898,7 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
   const bool prefetch = count > 1;
   if (prefetch) find_remote(id, count);
   int rebuild_here = 0, bad_here = 0;
-  drift(id, count, rebuild_here);
+  drift(monomer_slice(id, count), global_state(), rebuild_here);
   unsigned flags = barrier.wait(rebuild_here ? kRebuild : 0);
   for (std::uint64_t m = 0; m < n; ++m) {
     if (flags & kRebuild) {
@@ -810,7 +917,7 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
       }
     }
     const std::uint64_t t0 = ticks();
-    const int events_here = pair_loop(true, id, count);
+    const int events_here = pair_loop(true, chunk_slice(id, count), global_state());
     if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
     const bool events = barrier.wait(events_here ? kEvents : 0) & kEvents;
     const bool last = m + 1 == n;
@@ -822,7 +929,7 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
       }
     }
     rebuild_here = 0;
-    reduce_and_kick(true, fuse, id, count, bad_here, rebuild_here);
+    reduce_and_kick(true, fuse, monomer_slice(id, count), global_state(), nullptr, bad_here, rebuild_here);
     flags = barrier.wait((bad_here ? kBad : 0) | (rebuild_here ? kRebuild : 0));
     if (flags & kBad) {
       if (id == 0) non_finite = true;
@@ -835,10 +942,276 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
       }
       barrier.wait();
       if (!last) {
-        drift(id, count, rebuild_here);
+        drift(monomer_slice(id, count), global_state(), rebuild_here);
         flags = barrier.wait(rebuild_here ? kRebuild : 0);
       }
     }
+  }
+  return n;
+}
+
+// --- the domain mode ---------------------------------------------------------------------
+
+void System::Impl::build_domain(int id, int count) {
+  Domain& d = domains[static_cast<std::size_t>(id)];
+  d.monomers = monomer_slice(id, count);
+  d.chunks = chunk_slice(id, count);
+  const std::size_t np = pairs.size(), n = x.size();
+  const std::size_t pb = std::min(np, d.chunks.begin * kChunk), pe = std::min(np, d.chunks.end * kChunk);
+  auto own_pair = [&](std::size_t k) { return k >= pb && k < pe; };
+  auto own_monomer = [&](std::size_t q) { return q >= d.monomers.begin && q < d.monomers.end; };
+  // The ghost pairs: the other chunks' pairs that touch an own monomer, in pair order.
+  std::vector<std::uint32_t>& gl = d.scratch;
+  gl.clear();
+  for (std::size_t q = d.monomers.begin; q < d.monomers.end; ++q) {
+    for (std::uint32_t e = adj_start[q]; e < adj_start[q + 1]; ++e)
+      if (!own_pair(adj[e])) gl.push_back(adj[e]);
+    for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1]; ++k)
+      if (!own_pair(k)) gl.push_back(k);
+  }
+  std::sort(gl.begin(), gl.end());
+  gl.erase(std::unique(gl.begin(), gl.end()), gl.end());
+  // A ghost takes the path its original takes: the batch for pairs in whole SIMD groups (the
+  // chunks are whole groups; only the table's last group can be short), the scalar law for
+  // the rest. The batch part is padded to whole groups with copies of its last pair.
+  constexpr std::size_t kW = batch::kWidth;
+  const std::size_t batch_end = np / kW * kW;
+  const auto n_batch = static_cast<std::size_t>(std::lower_bound(gl.begin(), gl.end(), batch_end) - gl.begin());
+  const std::size_t padded = (n_batch + kW - 1) / kW * kW;
+  auto slot_of = [&](std::size_t idx) { return idx < n_batch ? idx : idx + (padded - n_batch); };
+  d.ghost_batch = padded;
+  d.ghost.resize(padded + gl.size() - n_batch);
+  d.ghost_src.assign(d.ghost.size(), kNoPair);
+  for (std::size_t idx = 0; idx < gl.size(); ++idx) {
+    const std::size_t g = slot_of(idx);
+    d.ghost.store(g, pairs.load(gl[idx]));
+    d.ghost.store_force(g, pairs.load_force(gl[idx]));
+    d.ghost_src[g] = gl[idx];
+  }
+  for (std::size_t g = n_batch; g < padded; ++g) {
+    d.ghost.store(g, pairs.load(gl[n_batch - 1]));
+    d.ghost.store_force(g, pairs.load_force(gl[n_batch - 1]));
+  }
+  // The sums of the own monomers with a ghost pair: their pairs in the order of the CSR sum.
+  auto term = [&](std::uint32_t k, bool second) -> std::uint32_t {
+    const std::uint32_t side = second ? kSecondTerm : 0u;
+    if (own_pair(k)) return k | side;
+    const auto idx = static_cast<std::size_t>(std::lower_bound(gl.begin(), gl.end(), k) - gl.begin());
+    return static_cast<std::uint32_t>(slot_of(idx)) | kGhostTerm | side;
+  };
+  d.special.clear();
+  d.special_terms.clear();
+  d.special_start.assign(1, 0);
+  for (std::size_t q = d.monomers.begin; q < d.monomers.end; ++q) {
+    bool boundary = false;
+    for (std::uint32_t e = adj_start[q]; e < adj_start[q + 1] && !boundary; ++e) boundary = !own_pair(adj[e]);
+    for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1] && !boundary; ++k) boundary = !own_pair(k);
+    if (!boundary) continue;
+    d.special.push_back(static_cast<std::uint32_t>(q));
+    for (std::uint32_t e = adj_start[q]; e < adj_start[q + 1]; ++e) d.special_terms.push_back(term(adj[e], true));
+    for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1]; ++k) d.special_terms.push_back(term(k, false));
+    d.special_start.push_back(static_cast<std::uint32_t>(d.special_terms.size()));
+  }
+  // The ghost monomers: the other threads' monomers that this thread's pairs read.
+  d.need.clear();
+  auto read = [&](std::uint32_t q) {
+    if (!own_monomer(q)) d.need.push_back(q);
+  };
+  for (std::size_t k = pb; k < pe; ++k) read(pairs.i[k]), read(pairs.j[k]);
+  for (const std::uint32_t k : gl) read(pairs.i[k]), read(pairs.j[k]);
+  std::sort(d.need.begin(), d.need.end());
+  d.need.erase(std::unique(d.need.begin(), d.need.end()), d.need.end());
+  for (auto& box : d.inbox) box.resize(d.need.size());
+  if (id == 0) {
+    d.state = global_state();
+  } else {
+    for (auto* a : {&d.px, &d.pv, &d.pw}) a->resize(n);
+    d.state = {d.px.data(), d.pv.data(), d.pw.data()};
+  }
+}
+
+void System::Impl::sync_in(int id) {
+  if (id == 0) return;  // thread 0 works on the global arrays
+  Domain& d = domains[static_cast<std::size_t>(id)];
+  for (std::size_t i = d.monomers.begin; i < d.monomers.end; ++i)
+    d.state.x[i] = x[i], d.state.v[i] = v[i], d.state.w[i] = w[i];
+  for (const std::uint32_t q : d.need) d.state.x[q] = x[q], d.state.v[q] = v[q], d.state.w[q] = w[q];
+}
+
+void System::Impl::sync_out(int id) {
+  if (id == 0) return;
+  const Domain& d = domains[static_cast<std::size_t>(id)];
+  for (std::size_t i = d.monomers.begin; i < d.monomers.end; ++i)
+    x[i] = d.state.x[i], v[i] = d.state.v[i], w[i] = d.state.w[i];
+}
+
+void System::Impl::pack(int id, int count, unsigned parity) {
+  const Domain& mine = domains[static_cast<std::size_t>(id)];
+  for (int u = 0; u < count; ++u) {
+    if (u == id) continue;
+    Domain& r = domains[static_cast<std::size_t>(u)];
+    // r.need is ascending and this thread's monomers are one range: its part is one run.
+    const auto lo = std::lower_bound(r.need.begin(), r.need.end(), mine.monomers.begin) - r.need.begin();
+    const auto hi = std::lower_bound(r.need.begin(), r.need.end(), mine.monomers.end) - r.need.begin();
+    GhostState* box = r.inbox[parity].data();
+    for (auto k = lo; k < hi; ++k) {
+      const std::uint32_t q = r.need[static_cast<std::size_t>(k)];
+      box[k] = GhostState{mine.state.x[q], mine.state.v[q], mine.state.w[q]};
+    }
+  }
+}
+
+void System::Impl::unpack(int id, unsigned parity) {
+  Domain& d = domains[static_cast<std::size_t>(id)];
+  const GhostState* box = d.inbox[parity].data();
+  for (std::size_t k = 0; k < d.need.size(); ++k) {
+    const std::uint32_t q = d.need[k];
+    d.state.x[q] = box[k].x, d.state.v[q] = box[k].v, d.state.w[q] = box[k].w;
+  }
+}
+
+StateView& System::Impl::owner_state(std::uint32_t i, int count) {
+  for (int u = 0; u + 1 < count; ++u)
+    if (i < domains[static_cast<std::size_t>(u)].monomers.end) return domains[static_cast<std::size_t>(u)].state;
+  return domains[static_cast<std::size_t>(count - 1)].state;
+}
+
+void System::Impl::save_event_monomers(int id, bool events_here, bool ghost_events) {
+  Domain& d = domains[static_cast<std::size_t>(id)];
+  d.saved.clear();
+  if (!events_here && !ghost_events) return;
+  std::vector<std::uint32_t>& ev = d.scratch;
+  ev.clear();
+  auto add = [&](std::uint32_t q) {
+    if (q >= d.monomers.begin && q < d.monomers.end) ev.push_back(q);
+  };
+  const std::size_t np = pairs.size();
+  if (events_here) {
+    for (std::size_t c = d.chunks.begin; c < d.chunks.end; ++c) {
+      if (tallies[c].events() == 0) continue;
+      for (std::size_t k = c * kChunk, end = std::min(np, (c + 1) * kChunk); k < end; ++k)
+        if (pairs.event[k]) add(pairs.i[k]), add(pairs.j[k]);
+    }
+  }
+  if (ghost_events) {
+    for (std::size_t g = 0; g < d.ghost.size(); ++g) {
+      if (!d.ghost.event[g]) continue;
+      d.ghost.event[g] = 0;  // the original's flag is cleared by process_events
+      if (d.ghost_src[g] != kNoPair) add(d.ghost.i[g]), add(d.ghost.j[g]);
+    }
+  }
+  std::sort(ev.begin(), ev.end());
+  ev.erase(std::unique(ev.begin(), ev.end()), ev.end());
+  // Their list check is left to the redo (a not-a-number reference never counts as moved).
+  for (const std::uint32_t q : ev) {
+    d.saved.push_back(Domain::Saved{q, d.state.x[q], d.state.v[q], d.state.w[q], x_built[q]});
+    x_built[q] = Vec3{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  }
+}
+
+// The monomers of this step's contact events, on every thread, moved as the shared mode moves
+// them: the second half kick alone from the saved state (redo_kick), the events in pair order
+// (process_events), then the next step's first half kick and drift (redo_drift) -- the same
+// arithmetic, so the same bits.
+SAND_NO_CONTRACT void System::Impl::redo_kick(int count) {
+  const double hm = 0.5 * dt * inv_mass, hi = 0.5 * dt * inv_inertia;
+  for (int u = 0; u < count; ++u) {
+    Domain& d = domains[static_cast<std::size_t>(u)];
+    for (const Domain::Saved& sv : d.saved) {
+      x_built[sv.i] = sv.built;
+      d.state.x[sv.i] = sv.x;
+      d.state.v[sv.i] = sv.v + hm * f[sv.i];
+      d.state.w[sv.i] = sv.w + hi * t[sv.i];
+    }
+  }
+}
+
+SAND_NO_CONTRACT void System::Impl::redo_drift(int count, int& rebuild) {
+  const KickDrift kick_drift{0.5 * dt * inv_mass, 0.5 * dt * inv_inertia, dt, 0.25 * skin * skin};
+  int moved = 0;
+  for (int u = 0; u < count; ++u) {
+    Domain& d = domains[static_cast<std::size_t>(u)];
+    for (const Domain::Saved& sv : d.saved) {
+      kick_drift.move(d.state.x[sv.i], d.state.v[sv.i], d.state.w[sv.i], f[sv.i], t[sv.i]);
+      moved |= kick_drift.moved_far(d.state.x[sv.i], x_built[sv.i]);
+    }
+    d.saved.clear();
+  }
+  rebuild = moved;
+}
+
+/// The loop of run() in the domain mode, as thread `id` of `count` sees it: one barrier per
+/// step in the common case. Each thread evaluates its chunks and its ghost pairs from its own
+/// arrays, sums and moves its own monomers (the kicks and drift fused, speculatively: no thread
+/// knows before the barrier whether another found a contact event), and sends its boundary
+/// monomers to the threads that read them. After the barrier it copies in its ghost monomers.
+/// A step with an event anywhere takes one more crossing: thread 0 moves the event monomers
+/// again from their saved state, events included, as the shared mode does (redo_event_monomers)
+/// and re-sends. A list rebuild gathers the state in the global arrays, rebuilds as the shared
+/// mode does, and builds the domains again. The last step of a run ends with the state gathered.
+std::uint64_t System::Impl::run_domain(std::uint64_t n, int id, int count, SpinBarrier& barrier) {
+  constexpr unsigned kRebuild = 1, kBad = 2, kEvents = 4;
+  Domain& d = domains[static_cast<std::size_t>(id)];
+  build_domain(id, count);
+  sync_in(id);
+  barrier.wait();
+  unsigned parity = 0;
+  int rebuild_here = 0, bad_here = 0;
+  drift(d.monomers, d.state, rebuild_here);
+  pack(id, count, parity);
+  unsigned flags = barrier.wait(rebuild_here ? kRebuild : 0);
+  if (!(flags & kRebuild)) unpack(id, parity);
+  for (std::uint64_t m = 0; m < n; ++m) {
+    if (flags & kRebuild) {
+      sync_out(id);
+      barrier.wait();
+      if (id == 0) rebuild_begin(count);
+      barrier.wait();
+      rebuild_search(id, count);
+      barrier.wait();
+      if (id == 0) rebuild_finish();
+      barrier.wait();
+      build_domain(id, count);
+      sync_in(id);
+      barrier.wait();
+    }
+    parity ^= 1u;
+    const std::uint64_t t0 = ticks();
+    const int events_here = pair_loop(true, d.chunks, d.state);
+    PairTally ghost_tally;  // the originals' owners book the energies and events
+    evaluate_range(d.ghost, 0, d.ghost_batch, true, batched(true), d.state, ghost_tally);
+    evaluate_range(d.ghost, d.ghost_batch, d.ghost.size(), true, false, d.state, ghost_tally);
+    if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
+    const bool last = m + 1 == n;
+    if (!last) save_event_monomers(id, events_here != 0, ghost_tally.events() != 0);
+    rebuild_here = 0;
+    reduce_and_kick(true, !last, d.monomers, d.state, &d, bad_here, rebuild_here);
+    for (const Domain::Saved& sv : d.saved) x_built[sv.i] = sv.built;
+    if (!last) pack(id, count, parity);
+    flags = barrier.wait((bad_here ? kBad : 0) | (rebuild_here ? kRebuild : 0) | (events_here ? kEvents : 0));
+    if (last || (flags & kBad)) {
+      d.saved.clear();
+      sync_out(id);
+      barrier.wait();
+      if (id == 0) {
+        if (flags & kBad)
+          non_finite = true;
+        else
+          process_events(true);
+      }
+      return (flags & kBad) ? m + 1 : n;
+    }
+    if (flags & kEvents) {
+      int moved = 0;
+      if (id == 0) {
+        redo_kick(count);
+        process_events(true, count);
+        redo_drift(count, moved);
+        for (int u = 0; u < count; ++u) pack(u, count, parity);
+      }
+      flags |= barrier.wait(moved ? kRebuild : 0);
+    }
+    if (!(flags & kRebuild)) unpack(id, parity);
   }
   return n;
 }
