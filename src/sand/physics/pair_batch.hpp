@@ -152,11 +152,11 @@ struct RollSlips {
     rolled = ok && rolls(p, g.sum2);
     if (stdx::any_of(rolled)) {
       const Lanes before = pointer_spring_energy(p, g);
-      const V3 xi = rolling::displacement(n1, n2, p.R);
-      const Lanes xi2 = norm2(xi);
+      const V3 roll = rolling::displacement(n1, n2, p.R);  // the rolling displacement xi
+      const Lanes xi2 = norm2(roll);
       const Mask past = rolled && xi2 > p.xi_crit * p.xi_crit;
       V3 m1 = n1, m2 = n2;
-      Lanes ex = pointer_slip::pull_back_past(m1, m2, xi, xi2, p.xi_crit, p.r, p.r);
+      Lanes ex = pointer_slip::pull_back_past(m1, m2, roll, xi2, p.xi_crit, p.r, p.r);
       stdx::where(!past, ex) = 0.0;
       assign_where(past, n1, m1);
       assign_where(past, n2, m2);

@@ -127,7 +127,11 @@ struct System::Impl {
   std::vector<std::uint32_t> fill;
   std::vector<PairTally> tallies;
   PairList scratch_pairs, keep_pairs;
-  NeighborList grid;
+  // Per thread: its own bins of every monomer. Each thread bins for itself (reading x once,
+  // in order) rather than searching bins another core wrote: in a 2-thread team, a search in
+  // thread 0's bins took twice the time per monomer of one thread alone (cache lines from the
+  // other core at every lookup).
+  std::vector<NeighborList> grids;
   std::vector<PairList> found;                         // per thread: its range's candidate pairs
   std::vector<std::vector<std::uint32_t>> search_scratch;  // per thread
   std::unordered_set<std::uint64_t> touched;
@@ -303,13 +307,15 @@ void System::Impl::rebuild_begin(int count) {
   keep_pairs.clear();
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (pairs.active[k]) keep_pairs.emplace_back(pairs.i[k], pairs.j[k]);
-  grid.bin(x, cutoff);
   found.resize(static_cast<std::size_t>(count));
+  if (grids.size() < found.size()) grids.resize(found.size());
   if (search_scratch.size() < found.size()) search_scratch.resize(found.size());
 }
 
 void System::Impl::rebuild_search(int id, int count) {
   const Slice mine = slice(x.size(), id, count);
+  NeighborList& grid = grids[static_cast<std::size_t>(id)];
+  grid.bin(x, cutoff);
   grid.search(x, mine.begin, mine.end, keep_pairs, found[static_cast<std::size_t>(id)],
               search_scratch[static_cast<std::size_t>(id)]);
 }
