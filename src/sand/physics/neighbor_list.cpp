@@ -59,20 +59,28 @@ void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_
   const double c2 = cutoff_ * cutoff_;
   // The kept pairs of this range: keep is sorted by i.
   auto k = std::lower_bound(keep.begin(), keep.end(), begin, [](const auto& p, std::size_t i) { return p.first < i; });
+  // Locals, so that what the loop writes (scratch) cannot make the compiler reload them.
   const std::uint32_t* st = start_.data();
   const Entry* ent = entries_.data();
+  const std::int64_t n0 = n_[0], n1 = n_[1];
+  const double inv = inv_cell_, ox = origin_.x, oy = origin_.y, oz = origin_.z;
+  const bool dense = dense_;
+  const Vec3* xs = x.data();
   for (std::size_t i = begin; i < end; ++i) {
     scratch.clear();
-    const Vec3 xi = x[i];
+    const Vec3 xi = xs[i];
     auto consider = [&](std::uint32_t j) {
-      if (j > i && norm2(xi - x[j]) < c2) scratch.push_back(j);
+      if (j > i && norm2(xi - xs[j]) < c2) scratch.push_back(j);
     };
-    if (dense_) {
-      const std::int64_t cx = cell(xi.x, origin_.x), cy = cell(xi.y, origin_.y);
-      const auto cz = static_cast<std::int32_t>(cell(xi.z, origin_.z));
-      for (std::int64_t ax = std::max<std::int64_t>(cx - 1, 0); ax <= std::min<std::int64_t>(cx + 1, n_[0] - 1); ++ax)
-        for (std::int64_t ay = std::max<std::int64_t>(cy - 1, 0); ay <= std::min<std::int64_t>(cy + 1, n_[1] - 1); ++ay) {
-          const auto col = static_cast<std::size_t>(ax * n_[1] + ay);
+    if (dense) {
+      const auto cx = static_cast<std::int64_t>(std::floor((xi.x - ox) * inv));
+      const auto cy = static_cast<std::int64_t>(std::floor((xi.y - oy) * inv));
+      const auto cz = static_cast<std::int32_t>(std::floor((xi.z - oz) * inv));
+      const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0), x1 = std::min<std::int64_t>(cx + 1, n0 - 1);
+      const std::int64_t y0 = std::max<std::int64_t>(cy - 1, 0), y1 = std::min<std::int64_t>(cy + 1, n1 - 1);
+      for (std::int64_t ax = x0; ax <= x1; ++ax)
+        for (std::int64_t ay = y0; ay <= y1; ++ay) {
+          const auto col = static_cast<std::size_t>(ax * n1 + ay);
           const Entry* e = ent + st[col];
           const Entry* e1 = ent + st[col + 1];
           // A column through an aggregate can hold dozens: a binary search to the cells in reach.

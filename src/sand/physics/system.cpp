@@ -71,8 +71,6 @@ struct GhostState {
   Vec3 x, v, w;
 };
 
-// Terms of a boundary monomer's force sum: which table, which side (bits above the index).
-constexpr std::uint32_t kGhostTerm = 1u << 31, kSecondTerm = 1u << 30, kTermIndex = kSecondTerm - 1;
 constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
 
 }  // namespace
@@ -92,8 +90,12 @@ struct Domain {
   PairTable ghost;               // the ghost pairs: [0, ghost_batch) the batch path (padded), the rest scalar
   std::size_t ghost_batch = 0;
   std::vector<std::uint32_t> ghost_src;  // main-table index of each ghost pair (kNoPair: padding)
-  // Own monomers with a ghost pair, ascending, and their sums' terms in pair order (CSR).
-  std::vector<std::uint32_t> special, special_start, special_terms;
+  // Own monomers with a ghost pair, ascending, and their sums' terms in pair order: for the
+  // k-th, the forces of its pairs as the second monomer at special_start[2k] ..
+  // special_start[2k + 1], then as the first up to special_start[2k + 2] (pointers into the
+  // table or the ghost copies, valid until the domain is built again).
+  std::vector<std::uint32_t> special, special_start;
+  std::vector<const PairForce*> special_terms;
   std::vector<std::uint32_t> need;                // ghost monomers, ascending
   std::array<std::vector<GhostState>, 2> inbox;   // their states, by step parity; written by owners
   /// An own monomer in a contact event this step: its state before the speculative kicks.
@@ -544,8 +546,7 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
   const std::size_t n_special = dom ? dom->special.size() : 0;
   const std::uint32_t* special = dom ? dom->special.data() : nullptr;
   const std::uint32_t* sp_start = dom ? dom->special_start.data() : nullptr;
-  const std::uint32_t* sp_terms = dom ? dom->special_terms.data() : nullptr;
-  const PairForce* gf = dom ? dom->ghost.force.data() : nullptr;
+  const PairForce* const* sp_terms = dom ? dom->special_terms.data() : nullptr;
   std::size_t cursor = 0;
   while (cursor < n_special && special[cursor] < mine.begin) ++cursor;
   std::size_t next_special = cursor < n_special ? special[cursor] : std::numeric_limits<std::size_t>::max();
@@ -556,16 +557,14 @@ SAND_NO_CONTRACT void System::Impl::reduce_and_kick(bool kick, bool drift_next, 
       // is the first (+f, t1).
       Vec3 fi{}, ti{};
       if (i == next_special) {
-        for (std::uint32_t e = sp_start[cursor]; e < sp_start[cursor + 1]; ++e) {
-          const std::uint32_t term = sp_terms[e];
-          const PairForce& pk = (term & kGhostTerm) ? gf[term & kTermIndex] : pf[term & kTermIndex];
-          if (term & kSecondTerm) {
-            fi -= pk.f;
-            ti += pk.t2;
-          } else {
-            fi += pk.f;
-            ti += pk.t1;
-          }
+        const std::uint32_t* range = sp_start + 2 * cursor;
+        for (std::uint32_t e = range[0]; e < range[1]; ++e) {
+          fi -= sp_terms[e]->f;
+          ti += sp_terms[e]->t2;
+        }
+        for (std::uint32_t e = range[1]; e < range[2]; ++e) {
+          fi += sp_terms[e]->f;
+          ti += sp_terms[e]->t1;
         }
         ++cursor;
         next_special = cursor < n_special ? special[cursor] : std::numeric_limits<std::size_t>::max();
@@ -999,11 +998,10 @@ void System::Impl::build_domain(int id, int count) {
     d.ghost.store_force(g, pairs.load_force(gl[n_batch - 1]));
   }
   // The sums of the own monomers with a ghost pair: their pairs in the order of the CSR sum.
-  auto term = [&](std::uint32_t k, bool second) -> std::uint32_t {
-    const std::uint32_t side = second ? kSecondTerm : 0u;
-    if (own_pair(k)) return k | side;
+  auto term = [&](std::uint32_t k) -> const PairForce* {
+    if (own_pair(k)) return &pairs.force[k];
     const auto idx = static_cast<std::size_t>(std::lower_bound(gl.begin(), gl.end(), k) - gl.begin());
-    return static_cast<std::uint32_t>(slot_of(idx)) | kGhostTerm | side;
+    return &d.ghost.force[slot_of(idx)];
   };
   d.special.clear();
   d.special_terms.clear();
@@ -1014,8 +1012,9 @@ void System::Impl::build_domain(int id, int count) {
     for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1] && !boundary; ++k) boundary = !own_pair(k);
     if (!boundary) continue;
     d.special.push_back(static_cast<std::uint32_t>(q));
-    for (std::uint32_t e = adj_start[q]; e < adj_start[q + 1]; ++e) d.special_terms.push_back(term(adj[e], true));
-    for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1]; ++k) d.special_terms.push_back(term(k, false));
+    for (std::uint32_t e = adj_start[q]; e < adj_start[q + 1]; ++e) d.special_terms.push_back(term(adj[e]));
+    d.special_start.push_back(static_cast<std::uint32_t>(d.special_terms.size()));
+    for (std::uint32_t k = pair_start[q]; k < pair_start[q + 1]; ++k) d.special_terms.push_back(term(k));
     d.special_start.push_back(static_cast<std::uint32_t>(d.special_terms.size()));
   }
   // The ghost monomers: the other threads' monomers that this thread's pairs read.
@@ -1187,13 +1186,16 @@ std::uint64_t System::Impl::run_domain(std::uint64_t n, int id, int count, SpinB
     PairTally ghost_tally;  // the originals' owners book the energies and events
     evaluate_range(d.ghost, 0, d.ghost_batch, true, batched(true), d.state, ghost_tally);
     evaluate_range(d.ghost, d.ghost_batch, d.ghost.size(), true, false, d.state, ghost_tally);
-    if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
     const bool last = m + 1 == n;
     if (!last) save_event_monomers(id, events_here != 0, ghost_tally.events() != 0);
     rebuild_here = 0;
     reduce_and_kick(true, !last, d.monomers, d.state, &d, bad_here, rebuild_here);
     for (const Domain::Saved& sv : d.saved) x_built[sv.i] = sv.built;
     if (!last) pack(id, count, parity);
+    // The balance follows each thread's whole work before the barrier (pairs, sums, kicks,
+    // sending), not the pair loop alone: the sums of a slab with more monomers per pair
+    // left the threads 0.9 us apart at 2 x 1000.
+    if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
     flags = barrier.wait((bad_here ? kBad : 0) | (rebuild_here ? kRebuild : 0) | (events_here ? kEvents : 0));
     if (last || (flags & kBad)) {
       d.saved.clear();
