@@ -116,7 +116,9 @@ struct Forces {
 using PairForce = Forces<Vec3>;
 
 /// Per-chunk accumulators [erg] and event counts.
-struct PairTally {
+/// A line of its own: the threads write their chunks' tallies every step, and two chunks'
+/// tallies on one line would move it between the cores (false sharing) at the boundary.
+struct alignas(64) PairTally {
   double rolling = 0, sliding = 0, twisting = 0, breaking = 0, damping = 0;
   std::uint32_t created = 0, broken = 0;
   [[nodiscard]] std::uint32_t events() const { return created + broken; }

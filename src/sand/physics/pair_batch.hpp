@@ -53,7 +53,7 @@ inline V3 cross(const V3& a, const V3& b) {
 }
 
 inline Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
-inline V3 load3(const std::array<std::vector<double>, 3>& a, std::size_t k) {
+inline V3 load3(const std::array<LineVector<double>, 3>& a, std::size_t k) {
   return {load(a[0].data() + k), load(a[1].data() + k), load(a[2].data() + k)};
 }
 /// Stores v into p[0..kWidth) where `ok`, keeps the old values elsewhere.
@@ -62,7 +62,7 @@ inline void store_where(const Mask& ok, const Lanes& v, double* p) {
   stdx::where(ok, old) = v;
   old.copy_to(p, stdx::element_aligned);
 }
-inline void store3_where(const Mask& ok, const V3& v, std::array<std::vector<double>, 3>& a, std::size_t k) {
+inline void store3_where(const Mask& ok, const V3& v, std::array<LineVector<double>, 3>& a, std::size_t k) {
   store_where(ok, v.x, a[0].data() + k);
   store_where(ok, v.y, a[1].data() + k);
   store_where(ok, v.z, a[2].data() + k);

@@ -7,25 +7,43 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "sand/physics/contact_law.hpp"
 
 namespace sand::physics {
 
+/// Allocates on cache-line boundaries. The threads' shares of the table are whole chunks of
+/// 32 pairs, so with every column starting on a line no line holds two threads' pairs: no
+/// line moves between the cores at each step (false sharing at the boundary chunk).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kLine{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kLine)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kLine); }
+  friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
+};
+template <class T>
+using LineVector = std::vector<T, CacheLineAllocator<T>>;
+
 struct PairTable {
-  std::vector<std::uint32_t> i, j;       // monomers, i < j
-  std::vector<std::uint32_t> active;     // 1 = in contact
-  std::vector<std::uint32_t> event;      // 0, kCreated or kBroken in the current step
-  std::vector<double> s;                 // sqrt(a/a0) of the last step
-  std::vector<double> phi;               // twist angle [rad]
-  std::vector<double> delta_prev;        // overlap of the last step [cm]
-  std::vector<double> event_energy;      // [erg], see contact_law.hpp
-  std::vector<double> energy;            // elastic energy held at the last evaluation [erg]
-  std::array<std::vector<double>, 3> b1, b2;  // contact pointers (lab frame), x y z
+  LineVector<std::uint32_t> i, j;        // monomers, i < j
+  LineVector<std::uint32_t> active;      // 1 = in contact
+  LineVector<std::uint32_t> event;       // 0, kCreated or kBroken in the current step
+  LineVector<double> s;                  // sqrt(a/a0) of the last step
+  LineVector<double> phi;                // twist angle [rad]
+  LineVector<double> delta_prev;         // overlap of the last step [cm]
+  LineVector<double> event_energy;       // [erg], see contact_law.hpp
+  LineVector<double> energy;             // elastic energy held at the last evaluation [erg]
+  std::array<LineVector<double>, 3> b1, b2;  // contact pointers (lab frame), x y z
   // Last forces, one record per pair: the per-monomer sum reads a pair's force and one of its
   // torques from one place (PairForce: f on i, -f on j [dyn]; t1 on i, t2 on j [dyn cm]).
-  std::vector<PairForce> force;
+  LineVector<PairForce> force;
 
   [[nodiscard]] std::size_t size() const { return i.size(); }
 

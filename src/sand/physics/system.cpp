@@ -83,7 +83,7 @@ constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
 /// monomers: their owners send their x, v, w once per step into this domain's inbox (double
 /// buffered by step parity, so one barrier per step suffices), and this thread copies them
 /// into its own full-length arrays, which its pairs then read like any other monomer.
-struct Domain {
+struct alignas(64) Domain {
   StateView state{};
   std::vector<Vec3> px, pv, pw;  // threads > 0: own copy of the state (own and ghost entries current)
   Slice monomers{0, 0}, chunks{0, 0};
