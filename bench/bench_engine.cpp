@@ -2,6 +2,10 @@
 //   Cluster/T:   a 1000-monomer random tree cluster vibrating (2 cm/s random velocities)
 //   Collision/T: two 1000-monomer clusters colliding head on at 1 m/s (contacts forming,
 //                breaking, slipping), measured over the first 2000 steps after contact
+//   NeighborSearch/N: the candidate-pair search (bin + search) of two N-monomer random tree
+//                clusters side by side, the list rebuild's main cost; reports cycles/monomer
+//                as time per monomer (session 7: 1080 cycles with the hashed grid, 490 with
+//                the column bins, docs/performance-engine.md)
 // T = OpenMP threads. Run through bench/engine.sh (repetitions, medians).
 #include <benchmark/benchmark.h>
 
@@ -12,6 +16,7 @@
 
 #include "sand/core/material.hpp"
 #include "sand/core/rng.hpp"
+#include "sand/physics/neighbor_list.hpp"
 #include "sand/physics/system.hpp"
 #include "sand/physics/validation.hpp"
 
@@ -84,6 +89,30 @@ BENCHMARK(BM_Collision)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealT
 // What one cache line costs to move between two cores right now: two threads pass a counter
 // back and forth. On a VM it depends on where the host puts the vCPUs, and the 2-thread
 // speed-up of the cases above follows it (docs/performance-engine.md).
+void BM_NeighborSearch(benchmark::State& state) {
+  const Material m;
+  const DerivedConstants d = derive(m);
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<Vec3> x = physics::random_tree_cluster(n, m.radius, d.delta_0, 42);
+  const auto b = physics::random_tree_cluster(n, m.radius, d.delta_0, 43);
+  double amax = -1e300, bmin = 1e300;
+  for (const Vec3& p : x) amax = std::max(amax, p.x);
+  for (const Vec3& p : b) bmin = std::min(bmin, p.x);
+  for (const Vec3& p : b) x.push_back(p + Vec3{amax - bmin + 2.0 * m.radius, 0, 0});
+  const double cutoff = 2.0 * m.radius + d.delta_c + 0.1 * m.radius;  // the engine's
+  physics::NeighborList list;
+  physics::PairList out;
+  for (auto _ : state) {
+    list.build(x, cutoff, {}, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["pairs"] = static_cast<double>(out.size());
+  state.counters["ns_per_monomer"] = benchmark::Counter(static_cast<double>(x.size()),
+                                                        benchmark::Counter::kIsIterationInvariantRate |
+                                                            benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NeighborSearch)->Arg(1000)->Arg(50000)->Unit(benchmark::kMicrosecond);
+
 void BM_CoreToCore(benchmark::State& state) {
   constexpr int kTrips = 20000;
   double seconds = 0.0;

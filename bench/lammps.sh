@@ -79,6 +79,7 @@ run $steps
 EOF2
 max_time=$(/usr/bin/python3 -c "print($steps * 1e-10)")
 monomers=$((2 * n))
+rates=()
 printf "%-6s %-6s %-14s %-14s %-10s %s\n" code cores "monomer-steps/s" "wall [s]" steps note
 for c in $cores; do
   if [[ $c -eq 1 ]]; then lcmd=(lmp -in "$dir/in.pair" -log none -screen "$dir/lmp.out"); else
@@ -91,10 +92,20 @@ for c in $cores; do
   "$sand" collide "$dir/a.xyz" "$dir/b.xyz" --v 1m/s --seed 1 --dt 1e-10s --max-time "${max_time}s" --threads "$c" \
     --json > "$dir/sand.json"
   t1=$(date +%s.%N)
-  read -r srate ssteps swall < <(/usr/bin/python3 -c "
+  read -r srate ssteps swall sloop lrun < <(/usr/bin/python3 -c "
 import json; r = json.load(open('$dir/sand.json')); t = r['timing']
-print(f\"{t['monomer_steps_per_second']:.3g} {r['steps']} {t['wall_seconds']:.3f}\")")
+print(f\"{t['monomer_steps_per_second']:.3g} {r['steps']} {t['wall_seconds']:.3f} {r['steps'] * $monomers / t['step_seconds']:.3g} {t['step_seconds']:.3f}\")")
   whole=$(/usr/bin/python3 -c "print(f'{$t1 - $t0:.2f}')")
   printf "%-6s %-6s %-14s %-14s %-10s %s\n" sand "$c" "$srate" "$swall" "$ssteps" "process ${whole} s (set-up, relaxation, output)"
-  /usr/bin/python3 -c "print(f'ratio sand/lammps on $c core(s): {float(\"$srate\") / float(\"$lrate\"):.2f}')"
+  # The stepping loop alone, timed by the record (the figure that compares with LAMMPS's loop time).
+  printf "%-6s %-6s %-14s %-14s %-10s %s\n" sand "$c" "$sloop" "$lrun" "$ssteps" "stepping only (record's step_seconds)"
+  /usr/bin/python3 -c "print(f'ratio sand/lammps on $c core(s): {float(\"$srate\") / float(\"$lrate\"):.2f} (stepping only: {float(\"$sloop\") / float(\"$lrate\"):.2f})')"
+  rates+=("$c $lrate $sloop")
 done
+if ((${#rates[@]} > 1)); then
+  read -r c1 l1 s1 <<< "${rates[0]}"
+  for entry in "${rates[@]:1}"; do
+    read -r c l sl <<< "$entry"
+    /usr/bin/python3 -c "print(f'gain of $c cores over $c1: lammps {$l / $l1:.2f}x, sand (stepping) {$sl / $s1:.2f}x')"
+  done
+fi

@@ -13,12 +13,20 @@
 //      formed or broke, also step 1 of the next step in the same pass;
 //   6. event impulses (first contact, event-energy correction) in pair order, by one thread;
 //   7. optional relaxation damping (exact velocity scaling, loss booked).
-// Threads: OpenMP starts a team once per run(); each thread takes a contiguous slice of pair
-// chunks and the monomers those pairs start from, and the phases meet at a spinning barrier
-// (team.hpp). Monomers are kept in a spatial order (slabs along the longest extent, a Morton
-// curve inside each: spatial_order.hpp), so slices are slabs and neighbours are near in memory.
-// Results are bitwise independent of the thread count: no floating-point sum depends on
-// the partition of work among threads.
+// Threads: OpenMP starts a team once per run(). Monomers are kept in a spatial order (slabs
+// along the longest extent, a Morton curve inside each: spatial_order.hpp), so that a thread's
+// contiguous share of the pair chunks and of the monomers is a slab. Two modes:
+//   - the domain mode (threads > 1, no relaxation damping; run_domain, struct Domain): each
+//     thread owns its monomers and chunks, evaluates private copies of the other chunks' pairs
+//     that touch its monomers (ghost pairs: no force crosses between the cores), reads the
+//     other threads' monomers from copies they send once per step, and meets the others at one
+//     spinning barrier per step (team.hpp); a step with a contact event redoes its event
+//     monomers from their saved state, as the shared mode moves them;
+//   - the shared mode (one thread, or relaxation damping; run_team): one set of arrays, the
+//     phases meeting at the barrier twice per step.
+// Results are bitwise independent of the thread count and the mode: no floating-point sum
+// depends on the partition of work among threads, and a ghost pair is the same arithmetic on
+// the same inputs as its original.
 #include "sand/physics/system.hpp"
 
 #include <algorithm>
