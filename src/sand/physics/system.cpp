@@ -183,6 +183,7 @@ struct System::Impl {
   void rebuild_begin(int count);
   void rebuild_search(int id, int count);
   void rebuild_finish();
+  void rebuild_as_team(int id, int count, SpinBarrier& barrier);
   // The step's parts; thread `id` of `count` takes its slice (team.hpp) of chunks or
   // monomers. The flags they return are this thread's: list rebuild needed, non-finite state.
   [[nodiscard]] bool batched(bool twist) const { return twist && cp.damp_coef == 0.0; }
@@ -901,6 +902,17 @@ inline std::uint64_t ticks() {
 }
 }  // namespace
 
+/// The list rebuild as thread `id` of a team of `count`: thread 0 begins and finishes, every
+/// thread searches its range; the state must be in the global arrays.
+void System::Impl::rebuild_as_team(int id, int count, SpinBarrier& barrier) {
+  if (id == 0) rebuild_begin(count);
+  barrier.wait();
+  rebuild_search(id, count);
+  barrier.wait();
+  if (id == 0) rebuild_finish();
+  barrier.wait();
+}
+
 /// The loop of run() as one thread of the team sees it. Phases meet at `barrier`: twice per
 /// step in the common case (after the pair loop; after the reduction fused with the next
 /// drift), three more for a list rebuild (begin, shared search, finish), twice more when
@@ -915,12 +927,7 @@ std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBar
   unsigned flags = barrier.wait(rebuild_here ? kRebuild : 0);
   for (std::uint64_t m = 0; m < n; ++m) {
     if (flags & kRebuild) {
-      if (id == 0) rebuild_begin(count);
-      barrier.wait();
-      rebuild_search(id, count);
-      barrier.wait();
-      if (id == 0) rebuild_finish();
-      barrier.wait();
+      rebuild_as_team(id, count, barrier);
       if (prefetch) find_remote(id, count);
     }
     if (prefetch) {
@@ -1178,12 +1185,7 @@ std::uint64_t System::Impl::run_domain(std::uint64_t n, int id, int count, SpinB
     if (flags & kRebuild) {
       sync_out(id);
       barrier.wait();
-      if (id == 0) rebuild_begin(count);
-      barrier.wait();
-      rebuild_search(id, count);
-      barrier.wait();
-      if (id == 0) rebuild_finish();
-      barrier.wait();
+      rebuild_as_team(id, count, barrier);
       build_domain(id, count);
       sync_in(id);
       barrier.wait();
