@@ -151,10 +151,6 @@ struct System::Impl {
   double event_residual = 0;  // event energy not yet removed (the pairs moved too slowly), carried to later events [erg]
   bool list_valid = false, forces_valid = false, non_finite = false;
   double relax_rate = 0;
-  // Per thread: the monomers its pairs read and the pairs its monomers sum that belong to
-  // another thread's slice. They were written by another core in the last phase; the thread
-  // asks for them all at once (prefetch) before it needs them, so the transfers overlap.
-  std::vector<std::vector<std::uint32_t>> remote_monomers, remote_pairs;
 
   // Monomers are stored in a spatial order (spatial_order.hpp), so that a thread's slice of
   // monomers and of pairs is a slab and the threads rarely touch each other's data. The
@@ -213,7 +209,6 @@ struct System::Impl {
   void reduce_and_kick(bool kick, bool drift_next, Slice mine, const StateView& st, const Domain* dom, int& bad,
                        int& rebuild);
   void drift(Slice mine, const StateView& st, int& rebuild);
-  void find_remote(int id, int count);
   /// Runs n steps as thread `id` of `count`; returns the steps done (fewer only when the
   /// state stopped being finite, which sets `non_finite`).
   std::uint64_t run_team(std::uint64_t n, int id, int count, SpinBarrier& barrier);
@@ -729,8 +724,6 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
                                     std::pair{"twisting_modifier", options.twisting_modifier}})
     if (!std::isfinite(value) || value <= 0.0) throw Error(fmt::format("engine: {} must be positive, got {}", name, value));
   s.threads = options.threads;
-  s.remote_monomers.resize(static_cast<std::size_t>(options.threads));
-  s.remote_pairs.resize(static_cast<std::size_t>(options.threads));
   s.loop_ticks.assign(static_cast<std::size_t>(options.threads), Impl::ThreadClock{});
   s.work_share.assign(static_cast<std::size_t>(options.threads), 1.0 / options.threads);
   const DerivedConstants& d = s.dc;
@@ -867,30 +860,6 @@ void System::run(std::uint64_t n) {
   }
 }
 
-void System::Impl::find_remote(int id, int count) {
-  const Slice ms = monomer_slice(id, count);
-  const Slice cs = chunk_slice(id, count);
-  const std::size_t pb = std::min(pairs.size(), cs.begin * kChunk), pe = std::min(pairs.size(), cs.end * kChunk);
-  std::vector<std::uint32_t>& rm = remote_monomers[static_cast<std::size_t>(id)];
-  std::vector<std::uint32_t>& rp = remote_pairs[static_cast<std::size_t>(id)];
-  rm.clear();
-  rp.clear();
-  auto outside = [](std::size_t q, std::size_t b, std::size_t e) { return q < b || q >= e; };
-  for (std::size_t k = pb; k < pe; ++k) {
-    if (outside(pairs.i[k], ms.begin, ms.end)) rm.push_back(pairs.i[k]);
-    if (outside(pairs.j[k], ms.begin, ms.end)) rm.push_back(pairs.j[k]);
-  }
-  for (std::size_t i = ms.begin; i < ms.end; ++i)
-    for (std::uint32_t e = adj_start[i]; e < adj_start[i + 1]; ++e)
-      if (outside(adj[e], pb, pe)) rp.push_back(adj[e]);
-  for (std::size_t k = pair_start[ms.begin]; k < pair_start[ms.end]; ++k)
-    if (outside(k, pb, pe)) rp.push_back(static_cast<std::uint32_t>(k));
-  for (auto* list : {&rm, &rp}) {
-    std::sort(list->begin(), list->end());
-    list->erase(std::unique(list->begin(), list->end()), list->end());
-  }
-}
-
 namespace {
 /// A cheap clock for the balance (cycles where the CPU has a time-stamp counter).
 inline std::uint64_t ticks() {
@@ -913,41 +882,25 @@ void System::Impl::rebuild_as_team(int id, int count, SpinBarrier& barrier) {
   barrier.wait();
 }
 
-/// The loop of run() as one thread of the team sees it. Phases meet at `barrier`: twice per
+/// The loop of run() in the shared mode (one thread, or relaxation damping) as one thread of
+/// the team sees it. Phases meet at `barrier`: twice per
 /// step in the common case (after the pair loop; after the reduction fused with the next
 /// drift), three more for a list rebuild (begin, shared search, finish), twice more when
 /// contacts formed or broke (events are handled by thread 0, in pair order). Each crossing returns the OR of every thread's
 /// flags, so all threads take the same branches.
 std::uint64_t System::Impl::run_team(std::uint64_t n, int id, int count, SpinBarrier& barrier) {
   constexpr unsigned kRebuild = 1, kBad = 2, kEvents = 4;
-  const bool prefetch = count > 1;
-  if (prefetch) find_remote(id, count);
   int rebuild_here = 0, bad_here = 0;
   drift(monomer_slice(id, count), global_state(), rebuild_here);
   unsigned flags = barrier.wait(rebuild_here ? kRebuild : 0);
   for (std::uint64_t m = 0; m < n; ++m) {
-    if (flags & kRebuild) {
-      rebuild_as_team(id, count, barrier);
-      if (prefetch) find_remote(id, count);
-    }
-    if (prefetch) {
-      for (const std::uint32_t j : remote_monomers[static_cast<std::size_t>(id)]) {
-        __builtin_prefetch(&x[j]);
-        __builtin_prefetch(&w[j]);
-      }
-    }
+    if (flags & kRebuild) rebuild_as_team(id, count, barrier);
     const std::uint64_t t0 = ticks();
     const int events_here = pair_loop(true, chunk_slice(id, count), global_state());
     if (count == threads) loop_ticks[static_cast<std::size_t>(id)].ticks += ticks() - t0;
     const bool events = barrier.wait(events_here ? kEvents : 0) & kEvents;
     const bool last = m + 1 == n;
     const bool fuse = !last && relax_rate == 0.0 && !events;
-    if (prefetch) {
-      for (const std::uint32_t k : remote_pairs[static_cast<std::size_t>(id)]) {
-        __builtin_prefetch(&pairs.force[k]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&pairs.force[k]) + 64);
-      }
-    }
     rebuild_here = 0;
     reduce_and_kick(true, fuse, monomer_slice(id, count), global_state(), nullptr, bad_here, rebuild_here);
     flags = barrier.wait((bad_here ? kBad : 0) | (rebuild_here ? kRebuild : 0));
