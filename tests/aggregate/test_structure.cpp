@@ -237,3 +237,29 @@ TEST(ProjectedArea, HiddenDiscCullingChangesNoBit) {
   for (const Vec3& d : {Vec3{0, 0, 1}, Vec3{0.15, 0, 1}, Vec3{1, 1, 1}})
     EXPECT_EQ(sa::projected_area_exact(stack, d), sa::detail::projected_area_exact_unculled(stack, d));
 }
+
+TEST(ProjectedArea, CrowdedRowsOfDiscsMatchTheScallopedStadium) {
+  // n unit discs at spacing delta on a line: the union is two half discs and, for each of the
+  // n - 1 gaps, the lens-free strip under the nearer circle, 4 F(delta / 2) with
+  // F(h) = (h sqrt(1 - h^2) + asin h) / 2 (the area under sqrt(1 - t^2) from 0 to h). Every disc
+  // sees all the others within 2a: 29 arcs (the binned sort) and 119 (the crowded fallback);
+  // arcs of right-hand neighbours cross the seam at angle 0.
+  auto F = [](double h) { return 0.5 * (h * std::sqrt(1.0 - h * h) + std::asin(h)); };
+  for (const int n : {30, 120}) {
+    const double delta = 1.5 / n;
+    sa::Aggregate row;
+    row.monomer_radius = 1.0;
+    for (int k = 0; k < n; ++k) row.positions.push_back({k * delta, 0.0, 0.0});
+    const double expect = kPi + (n - 1) * 4.0 * F(0.5 * delta);
+    EXPECT_NEAR(sa::projected_area_exact(row, {0, 0, 1}), expect, 1e-12 * expect) << n;
+    // seen along a tilted axis the line shortens by the cosine of the tilt, in the same form
+    const double tilt = 0.6, shrunk = delta * std::cos(tilt);
+    EXPECT_NEAR(sa::projected_area_exact(row, {std::sin(tilt), 0, std::cos(tilt)}), kPi + (n - 1) * 4.0 * F(0.5 * shrunk),
+                1e-12 * expect)
+        << n;
+  }
+  sa::Aggregate stack;  // coincident discs seen end on: one disc
+  stack.monomer_radius = 1.0;
+  for (int k = 0; k < 40; ++k) stack.positions.push_back({0.3 * k, 0.0, 2.0 * k});
+  EXPECT_NEAR(sa::projected_area_exact(stack, {0.15, 0, 1}), kPi, 1e-9);
+}

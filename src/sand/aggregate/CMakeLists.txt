@@ -4,3 +4,5 @@ sand_add_stage(aggregate sand::core)
 if(SAND_ENABLE_OPENMP)
   target_link_libraries(sand_aggregate PRIVATE OpenMP::OpenMP_CXX)
 endif()
+# errno from sqrt would keep the projected area's arc loop from vectorising; nothing here reads errno
+set_source_files_properties(structure.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
