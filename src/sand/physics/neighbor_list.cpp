@@ -66,11 +66,23 @@ void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_
   const double inv = inv_cell_, ox = origin_.x, oy = origin_.y, oz = origin_.z;
   const bool dense = dense_;
   const Vec3* xs = x.data();
+  // The candidates of one monomer go into `scratch` without a branch on the distance or the
+  // index (both are unpredictable), then are ordered by an insertion sort (a handful each).
+  std::size_t cap = std::max<std::size_t>(scratch.size(), 64);
+  scratch.resize(cap);
   for (std::size_t i = begin; i < end; ++i) {
-    scratch.clear();
     const Vec3 xi = xs[i];
+    const auto ii = static_cast<std::uint32_t>(i);
+    std::size_t m = 0;
+    auto room = [&](std::size_t more) {
+      if (m + more > cap) {
+        cap = 2 * (m + more);
+        scratch.resize(cap);
+      }
+    };
     auto consider = [&](std::uint32_t j) {
-      if (j > i && norm2(xi - xs[j]) < c2) scratch.push_back(j);
+      scratch[m] = j;
+      m += (j > ii) & (norm2(xi - xs[j]) < c2) ? 1 : 0;
     };
     if (dense) {
       const auto cx = static_cast<std::int64_t>(std::floor((xi.x - ox) * inv));
@@ -88,15 +100,32 @@ void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_
             e = std::lower_bound(e, e1, cz - 1, [](const Entry& a, std::int32_t z) { return a.zcell < z; });
           else
             while (e < e1 && e->zcell < cz - 1) ++e;
+          room(static_cast<std::size_t>(e1 - e));
           for (; e < e1 && e->zcell <= cz + 1; ++e) consider(e->index);
         }
     } else {
-      grid_.for_each_near(xi, consider);
+      grid_.for_each_near(xi, [&](std::uint32_t j) {
+        room(1);
+        consider(j);
+      });
     }
-    for (; k != keep.end() && k->first == i; ++k) scratch.push_back(k->second);
-    std::sort(scratch.begin(), scratch.end());
-    scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
-    for (const std::uint32_t j : scratch) out.emplace_back(static_cast<std::uint32_t>(i), j);
+    for (; k != keep.end() && k->first == i; ++k) {
+      room(1);
+      scratch[m++] = k->second;
+    }
+    std::uint32_t* c = scratch.data();
+    if (m > 32) {
+      std::sort(c, c + m);
+    } else {
+      for (std::size_t a = 1; a < m; ++a) {
+        const std::uint32_t v = c[a];
+        std::size_t b = a;
+        for (; b > 0 && c[b - 1] > v; --b) c[b] = c[b - 1];
+        c[b] = v;
+      }
+    }
+    for (std::size_t a = 0; a < m; ++a)
+      if (a == 0 || c[a] != c[a - 1]) out.emplace_back(ii, c[a]);
   }
 }
 
