@@ -89,6 +89,18 @@ TEST(Xyz, MalformedInputNamesFileLineAndReason) {
   expect_error("1\nProperties=species:S:1:pos:R:3:radius:R:1 units=furlong\nSi 0 0 0 1\n", 2, "unknown units");
 }
 
+TEST(Xyz, NumbersReadAsStrtodReadsThem) {
+  // The fast path (from_chars) hands strtod what it does not take cleanly: a '+' sign, hex,
+  // out-of-range values. Each must read, or fail, as strtod alone decides.
+  const sa::Aggregate a = sa::parse_xyz("1\n" + kHeader + "Si +1.5 0x1p1 -2.5e-3 1\n", "t.xyz");
+  EXPECT_EQ(a.positions[0].x, 1.5);
+  EXPECT_EQ(a.positions[0].y, 2.0);
+  EXPECT_EQ(a.positions[0].z, -2.5e-3);
+  expect_error("1\n" + kHeader + "Si 1e999 0 0 1\n", 3, "is not a number");
+  expect_error("1\n" + kHeader + "Si 1e-320 0 0 1\n", 3, "is not a number");
+  expect_error("1\n" + kHeader + "Si 1.5x 0 0 1\n", 3, "is not a number");
+}
+
 TEST(Xyz, ContactOverlapWithinToleranceIsAccepted) {
   // a JKR-like overlap of 1e-4 of the diameter reads; 2e-2 does not
   EXPECT_NO_THROW((void)sa::parse_xyz("2\n" + kHeader + "Si 0 0 0 1\nSi 1.9998 0 0 1\n", "t.xyz"));

@@ -9,6 +9,7 @@
 // Every error names FILE:LINE and the reason; nothing malformed is accepted silently.
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -89,6 +90,15 @@ std::vector<std::pair<std::string, std::string>> parse_header(std::string_view s
 }
 
 bool parse_double(std::string_view tok, double& out) {
+  // The common token (a plain decimal): from_chars, without strtod's locale and copy (a 1e5-
+  // monomer file has 3e5 of them). Anything it does not take whole and cleanly (a leading '+',
+  // hex, out of range, a subnormal result) goes to strtod below, whose verdict is the rule.
+  {
+    const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
+    if (ec == std::errc{} && end == tok.data() + tok.size() && !tok.empty() &&
+        std::fpclassify(out) != FP_SUBNORMAL)
+      return true;
+  }
   // strtod needs a terminated string: a stack copy for the usual short token
   char small[64];
   std::string large;
