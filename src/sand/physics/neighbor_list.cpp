@@ -53,9 +53,15 @@ void NeighborList::bin(std::span<const Vec3> x, double cutoff) {
 }
 
 void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_t end,
-                          std::span<const std::pair<std::uint32_t, std::uint32_t>> keep, PairList& out,
-                          std::vector<std::uint32_t>& scratch) const {
+                          std::span<const std::pair<std::uint32_t, std::uint32_t>> keep, PairList& out_list,
+                          std::vector<std::uint32_t>& scratch_out) const {
+  // The lists work on this thread's stack: the caller's vector objects (their end pointers)
+  // may share a cache line with another thread's, and every push would move that line.
+  PairList out;
+  out.swap(out_list);
   out.clear();
+  std::vector<std::uint32_t> scratch;
+  scratch.swap(scratch_out);
   const double c2 = cutoff_ * cutoff_;
   // The kept pairs of this range: keep is sorted by i.
   auto k = std::lower_bound(keep.begin(), keep.end(), begin, [](const auto& p, std::size_t i) { return p.first < i; });
@@ -127,6 +133,8 @@ void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_
     for (std::size_t a = 0; a < m; ++a)
       if (a == 0 || c[a] != c[a - 1]) out.emplace_back(ii, c[a]);
   }
+  out.swap(out_list);
+  scratch.swap(scratch_out);
 }
 
 void NeighborList::build(std::span<const Vec3> x, double cutoff,
