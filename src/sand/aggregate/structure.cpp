@@ -49,14 +49,9 @@ constexpr double kDefaultPixel = 0.5;  // [a]: the seed-like resolution, see doc
 
 /// Monotone stand-in for the polar angle of a unit vector (c, s) = (cos t, sin t): the "diamond
 /// angle" in [0, 4), 0 at (1, 0), counter-clockwise. Sorting and merging arcs needs only the order.
+/// Quadrants 0-3 give s / (c + s), 1 - c / (s - c), 2 - s / (-c - s), 3 + c / (c - s); written
+/// with selects instead of branches, so that the loop over arcs vectorises.
 inline double pseudo_angle(double c, double s) {
-  if (s >= 0) return c >= 0 ? s / (c + s) : 1.0 - c / (s - c);
-  return c < 0 ? 2.0 - s / (-c - s) : 3.0 + c / (c - s);
-}
-
-/// pseudo_angle written with selects instead of branches, so that a loop over arcs vectorises;
-/// the same value (base + or - one quotient, the quadrant's own).
-inline double pseudo_angle_lane(double c, double s) {
   const bool upper = s >= 0, right = c >= 0;
   const bool num_is_s = upper == right;  // quadrants 0 and 2 divide s, 1 and 3 divide c
   const double num = num_is_s ? s : c;
@@ -92,8 +87,8 @@ inline double polar_angle(double p, double c, double s) {
     s0[j] = xs0;
     c1[j] = xc1;
     s1[j] = xs1;
-    p0[j] = pseudo_angle_lane(xc0, xs0);
-    p1[j] = pseudo_angle_lane(xc1, xs1);
+    p0[j] = pseudo_angle(xc0, xs0);
+    p1[j] = pseudo_angle(xc1, xs1);
   }
 }
 
@@ -264,10 +259,8 @@ struct Projection {
     return below;
   }
 
-  /// The covered arcs [phi - alpha, phi + alpha] (cos alpha = d/2, written with (cos, sin) pairs)
-  /// that the discs at offsets near_du, near_dv [0, m) cast on the circle of the disc at (ui, vi); an arc across the seam
-  /// at angle 0 is split in two. One loop without branches over the discs (it vectorises), then
-  /// the rare splits.
+  /// The covered arcs that the discs at offsets near_du, near_dv [0, m) cast on this disc's
+  /// circle (cast_arcs, which vectorises); an arc across the seam at angle 0 is then split in two.
   void make_arcs(std::size_t m) {
     if (arc_p0.size() < 2 * m) {
       for (auto* col : {&arc_p0, &arc_p1, &arc_c0, &arc_s0, &arc_c1, &arc_s1}) col->resize(2 * m);
