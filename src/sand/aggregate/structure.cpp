@@ -40,6 +40,7 @@
 #include "sand/core/error.hpp"
 #include "sand/core/quaternion.hpp"
 #include "sand/core/rng.hpp"
+#include "sand/core/small_sort.hpp"
 
 namespace sand::aggregate {
 namespace {
@@ -309,17 +310,8 @@ struct Projection {
     for (int b = 0; b < kBuckets; ++b) first[b + 1] += first[b];
     by_start.resize(m);
     for (std::uint32_t k = 0; k < m; ++k) by_start[first[bucket[k]]++] = k;
-    if (m > 64) {  // a crowded circle (discs nearly in line with the view): no quadratic worst case
-      std::sort(by_start.begin(), by_start.end(), [key](std::uint32_t x, std::uint32_t y) { return key[x] < key[y]; });
-      return;
-    }
-    for (std::size_t k = 1; k < m; ++k) {
-      const std::uint32_t x = by_start[k];
-      const double kx = key[x];
-      std::size_t j = k;
-      for (; j > 0 && kx < key[by_start[j - 1]]; --j) by_start[j] = by_start[j - 1];
-      by_start[j] = x;
-    }
+    // nearly in order now; a crowded circle (discs nearly in line with the view) goes to std::sort
+    small_sort(by_start.data(), m, [key](std::uint32_t x, std::uint32_t y) { return key[x] < key[y]; }, 64);
   }
 
   /// Union area of the unit discs [a^2].

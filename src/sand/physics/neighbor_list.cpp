@@ -1,5 +1,7 @@
 #include "sand/physics/neighbor_list.hpp"
 
+#include "sand/core/small_sort.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -120,16 +122,7 @@ void NeighborList::search(std::span<const Vec3> x, std::size_t begin, std::size_
       scratch[m++] = k->second;
     }
     std::uint32_t* c = scratch.data();
-    if (m > 32) {
-      std::sort(c, c + m);
-    } else {
-      for (std::size_t a = 1; a < m; ++a) {
-        const std::uint32_t v = c[a];
-        std::size_t b = a;
-        for (; b > 0 && c[b - 1] > v; --b) c[b] = c[b - 1];
-        c[b] = v;
-      }
-    }
+    small_sort(c, m, [](std::uint32_t a, std::uint32_t b) { return a < b; });
     for (std::size_t a = 0; a < m; ++a)
       if (a == 0 || c[a] != c[a - 1]) out.emplace_back(ii, c[a]);
   }
