@@ -1,12 +1,23 @@
 """sand.recipe: the collision recipe of Paszun & Dominik 2009 on numpy arrays (cgs: g, cm/s).
 
-Recipe(material='quartz', tables='') evaluates the recipe (evaluate, bin_masses, kernel,
-sample); read_table / write_table read and write 'sand-recipe-table 1' files; log_grid_edges
-gives the bin edges of a log mass grid. The same bindings as the older module `sand_recipe`.
-See docs/recipe.md."""
+Recipe(material='quartz', tables=None) evaluates the recipe (evaluate, bin_masses, kernel,
+sample, sample_many, validity); read_table / write_table read and write 'sand-recipe-table 1'
+files; log_grid_edges gives the bin edges of a log mass grid; table_dir(name) finds a shipped
+table set by name ('seed', 'sand-n1000') or checks a directory. See docs/recipe.md.
+
+What this layer adds to the compiled bindings (the same as the older module `sand_recipe`):
+tables by name, a validity report per axis (energy, filling factor, size, mass ratio: the
+compiled `in_domain` knows only the table rectangle), masses below one monomer on request
+(`below_monomer='monomer'`), kernels for DustPy-shaped (Nr, n, n) velocities, and sampling of
+many collisions in one call.
+"""
+import os as _os
+import tempfile as _tempfile
+
+import numpy as _np
+
 from ._sand import recipe as _r
 
-Recipe = _r.Recipe
 read_table = _r.read_table
 write_table = _r.write_table
 log_grid_edges = _r.log_grid_edges
@@ -14,4 +25,260 @@ BRANCHES = _r.BRANCHES
 TABLE_NAMES = _r.TABLE_NAMES
 RecipeError = _r.RecipeError
 
-__all__ = ["Recipe", "read_table", "write_table", "log_grid_edges", "BRANCHES", "TABLE_NAMES", "RecipeError"]
+#: Table sets shipped with sand, by name: the seed's printed tables and sand's own N = 1000 ones.
+TABLE_SETS = {"seed": "", "sand-n1000": "sand-n1000"}
+
+#: Monomers in the larger aggregate of the collisions behind each shipped table set (both are
+#: 1000-monomer studies); used by validity() for the size axis.
+TABLE_SIZES = {"seed": 1000, "sand-n1000": 1000}
+
+
+def _seed_dir():
+    """The seed's table folder: $SAND_RECIPE_TABLES, the installed copy, or the source tree's."""
+    env = _os.environ.get("SAND_RECIPE_TABLES")
+    if env:
+        return env
+    here = _os.path.dirname(_os.path.realpath(__file__))
+    for up in (here, *(_os.path.join(here, *[".."] * k) for k in range(1, 5))):
+        d = _os.path.normpath(_os.path.join(up, "data", "recipe"))
+        if _os.path.isfile(_os.path.join(d, "global_q.csv")):
+            return d
+    raise ValueError("tables: cannot find the shipped recipe tables (set SAND_RECIPE_TABLES)")
+
+
+def table_dir(tables=None):
+    """The folder of a table set: None or 'seed' -> the seed's tables, 'sand-n1000' -> sand's
+    own (data/recipe/sand-n1000), anything else must be a folder holding the seven tables.
+    Raises ValueError naming the problem."""
+    if tables is None or tables == "" or tables == "seed":
+        return _seed_dir()
+    tables = _os.fspath(tables)
+    if tables in TABLE_SETS:
+        d = _os.path.join(_seed_dir(), TABLE_SETS[tables])
+    else:
+        d = tables
+    if not _os.path.isdir(d):
+        raise ValueError(f"tables: {tables!r} is neither a shipped set ({', '.join(TABLE_SETS)}) nor a folder")
+    missing = [n for n in TABLE_NAMES if not _os.path.isfile(_os.path.join(d, n + ".csv"))]
+    if missing:
+        raise ValueError(f"tables: folder {d} lacks {', '.join(m + '.csv' for m in missing)}")
+    return d
+
+
+def _material_spec(material, monomer_radius):
+    """A material spec the compiled Recipe takes ('quartz', 'ice', a .toml path), writing a
+    temporary TOML when the monomer radius is changed or a sand.Material is given."""
+    from ._sand import Material
+    if isinstance(material, str) and monomer_radius is None:
+        return material, None
+    if isinstance(material, str):
+        if material.endswith(".toml"):
+            mat = Material.from_toml(material)
+        else:
+            mat = Material.by_name(material)
+    elif isinstance(material, Material):
+        mat = material
+    else:
+        raise ValueError(f"material: expected 'quartz', 'ice', a .toml path or a sand.Material, got {material!r}")
+    if monomer_radius is not None:
+        r0 = float(monomer_radius)
+        if not _np.isfinite(r0) or r0 <= 0:
+            raise ValueError(f"monomer_radius must be a finite radius > 0 cm, got {monomer_radius!r}")
+        mat.radius = r0
+    mat.validate()
+    f = _tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
+    with f:
+        f.write(f'name = "{mat.name}"\nradius = {mat.radius!r}\ndensity = {mat.density!r}\n'
+                f"surface_energy = {mat.surface_energy!r}\nyoungs_modulus = {mat.youngs_modulus!r}\n"
+                f"poisson_ratio = {mat.poisson_ratio!r}\nxi_crit = {mat.xi_crit!r}\n")
+    return f.name, mat
+
+
+class Recipe(_r.Recipe):
+    """The recipe for one material and table set.
+
+    material: 'quartz' (the seed's), 'ice', a material .toml file or a sand.Material;
+    tables: None / 'seed' (the seed's tables), 'sand-n1000' (sand's own), or a folder;
+    monomer_radius [cm]: replaces the material's r0 (m0, E_roll, E_br follow);
+    size_monomers: monomers in the larger aggregate of the collisions the tables come from
+    (default: 1000 for the shipped sets; required for a folder, else the size axis is not
+    checked); size_factor: validity() flags a larger aggregate outside
+    [size_monomers / size_factor, size_monomers * size_factor] as size-extrapolated.
+    """
+
+    def __init__(self, material="quartz", tables=None, monomer_radius=None, size_monomers=None, size_factor=2.0):
+        spec, mat = _material_spec(material, monomer_radius)
+        d = table_dir(tables)
+        try:
+            super().__init__(spec, d)
+        finally:
+            if mat is not None:
+                _os.unlink(spec)
+        self.tables_name = tables if isinstance(tables, str) and tables in TABLE_SETS else (
+            "seed" if tables in (None, "") else _os.fspath(tables))
+        self.tables_dir = d
+        if size_monomers is None:
+            size_monomers = TABLE_SIZES.get(self.tables_name)
+        self.size_monomers = size_monomers
+        if not (float(size_factor) >= 1.0):
+            raise ValueError(f"size_factor must be >= 1, got {size_factor!r}")
+        self.size_factor = float(size_factor)
+        self._axes = None
+
+    # --- masses below one monomer ------------------------------------------------------------
+
+    def _masses(self, m1, m2, below_monomer):
+        """The masses to evaluate: unchanged ('error', the compiled check refuses them) or
+        raised to one monomer ('monomer'); returns (m1, m2, mask of raised elements)."""
+        if below_monomer == "error":
+            return m1, m2, None
+        if below_monomer != "monomer":
+            raise ValueError(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
+        m1 = _np.asarray(m1, dtype=float)
+        m2 = _np.asarray(m2, dtype=float)
+        low = (m1 < self.m0) | (m2 < self.m0)
+        return _np.maximum(m1, self.m0), _np.maximum(m2, self.m0), low
+
+    def evaluate(self, m1, m2, phi1, phi2, v, below_monomer="error"):
+        """The recipe for each collision (inputs broadcast like numpy): dict of arrays (see
+        docs/recipe.md). below_monomer='monomer' evaluates a mass below one monomer as one
+        monomer and adds the key 'below_monomer' (True where a mass was raised)."""
+        a, b, low = self._masses(m1, m2, below_monomer)
+        out = super().evaluate(a, b, phi1, phi2, v)
+        if low is not None:
+            out["below_monomer"] = _np.broadcast_to(low, out["E"].shape).copy()
+        return out
+
+    def bin_masses(self, m1, m2, phi1, phi2, v, edges, below_monomer="error"):
+        """Mass [g] of each outcome in each bin between edges, shape (..., len(edges)-1).
+        Memory is 8 bytes x collisions x bins (DustPy's 120 bins at 20 cells: 20 x 120^2 x 120
+        x 8 = 276 MB): for whole disks use sand.dustpy's compact mapping instead."""
+        a, b, low = self._masses(m1, m2, below_monomer)
+        return super().bin_masses(a, b, phi1, phi2, v, _np.asarray(edges, dtype=float))
+
+    def kernel(self, m_grid, phi, v, below_monomer="error"):
+        """(K, branch, in_domain) on log-spaced bin centres m_grid; phi scalar or one per bin,
+        v scalar or (n, n) [cm/s]. A DustPy-shaped v (Nr, n, n) (with phi scalar, (n,) or
+        (Nr, n)) gives K (Nr, n, n, n), branch and in_domain (Nr, n, n). below_monomer='monomer'
+        evaluates bins below one monomer mass as monomers (their mass stays their own)."""
+        m_grid = _np.asarray(m_grid, dtype=float)
+        v = _np.asarray(v, dtype=float)
+        phi = _np.asarray(phi, dtype=float)
+        m_eval = m_grid
+        if below_monomer == "monomer":
+            m_eval = _np.maximum(m_grid, self.m0)
+        elif below_monomer != "error":
+            raise ValueError(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
+        if v.ndim == 3:
+            n = m_grid.size
+            if v.shape[1:] != (n, n):
+                raise ValueError(f"v must have shape (Nr, {n}, {n}), got {v.shape}")
+            phis = _np.broadcast_to(phi if phi.ndim == 2 else phi.reshape(1, -1) if phi.ndim == 1 else phi,
+                                    (v.shape[0], n) if phi.ndim else ())
+            out = [self._kernel_one(m_grid, m_eval, phis[r] if phi.ndim else phi, v[r]) for r in range(v.shape[0])]
+            return tuple(_np.stack(x) for x in zip(*out))
+        return self._kernel_one(m_grid, m_eval, phi, v)
+
+    def _kernel_one(self, m_grid, m_eval, phi, v):
+        if m_eval is m_grid:
+            return super().kernel(m_grid, phi, v)
+        # evaluate at the raised masses, bin on the true grid (K[i, j] holds m_eval_i + m_eval_j;
+        # rescale to m_i + m_j so the kernel keeps the pair's own mass)
+        n = m_grid.size
+        edges = log_grid_edges(list(m_grid))
+        phi_b = _np.broadcast_to(phi, (n,)) if _np.ndim(phi) <= 1 else phi
+        M1, M2 = _np.meshgrid(m_eval, m_eval, indexing="ij")
+        P1, P2 = _np.meshgrid(phi_b, phi_b, indexing="ij")
+        out = super().evaluate(M1, M2, P1, P2, v)
+        K = super().bin_masses(M1, M2, P1, P2, v, _np.asarray(edges))
+        true = m_grid[:, None] + m_grid[None, :]
+        K *= (true / (M1 + M2))[..., None]
+        return K, out["branch"], out["in_domain"]
+
+    # --- validity ----------------------------------------------------------------------------
+
+    def _table_axes(self):
+        if self._axes is None:
+            self._axes = {n: read_table(_os.path.join(self.tables_dir, n + ".csv")) for n in TABLE_NAMES}
+        return self._axes
+
+    def validity(self, m1, m2, phi1, phi2, v, below_monomer="error"):
+        """Which axis of the recipe each collision leaves (inputs broadcast like numpy).
+
+        Returns a dict of bool arrays, True where the collision is outside the tables on that
+        axis (the compiled recipe clamps to the table edge there): 'energy_low', 'energy_high'
+        (the scaled energies of the branch's tables), 'phi_low', 'phi_high' (<phi>_m against
+        phi_ini, e.g. DustPy's default fill of 1 against the seed's 0.122-0.251), 'size'
+        (the larger aggregate outside [size_monomers/size_factor, size_monomers*size_factor]
+        monomers; the compiled in_domain never checks size), 'below_monomer' (a mass raised to
+        one monomer), 'any' (any of these), plus 'in_domain' (the compiled flag) and 'branch'.
+        Hit-and-stick uses no table: only 'size' and 'below_monomer' can be set there."""
+        a, b, low = self._masses(m1, m2, below_monomer)
+        out = super().evaluate(a, b, phi1, phi2, v)
+        shape = out["E"].shape
+        br = out["branch"]
+        tabs = self._table_axes()
+        f = {k: _np.zeros(shape, bool) for k in ("energy_low", "energy_high", "phi_low", "phi_high")}
+        used = {2: ("global_q", "global_M_r", "global_M_G", "global_sigma_G", "global_phi_ratio"),
+                1: ("local_ejected_mass", "local_phi_ratio")}
+        phi_m = out["phi_mean"]
+        for code, names in used.items():
+            sel = br == code
+            for n in names:
+                t = tabs[n]
+                x = out[t["row_axis"]]
+                tol = t["row_tolerance"]
+                f["energy_low"] |= sel & (x < t["rows"][0] * (1 - tol))
+                f["energy_high"] |= sel & (x > t["rows"][-1] * (1 + tol))
+                f["phi_low"] |= sel & (phi_m < t["cols"][0])
+                f["phi_high"] |= sel & (phi_m > t["cols"][-1])
+        if self.size_monomers:
+            n_large = _np.maximum(_np.asarray(a, float), _np.asarray(b, float)) / self.m0
+            n_large = _np.broadcast_to(n_large, shape)
+            f["size"] = (n_large < self.size_monomers / self.size_factor) | (n_large > self.size_monomers * self.size_factor)
+        else:
+            f["size"] = _np.zeros(shape, bool)
+        f["below_monomer"] = _np.zeros(shape, bool) if low is None else _np.broadcast_to(low, shape).copy()
+        anyf = _np.zeros(shape, bool)
+        for k in list(f):
+            anyf |= f[k]
+        f["any"] = anyf
+        f["in_domain"] = out["in_domain"]
+        f["branch"] = br
+        return f
+
+    def validity_summary(self, flags, weights=None):
+        """One line per axis: the share of collisions (or of `weights`, e.g. collision rates)
+        flagged on it, from a validity() dict."""
+        w = _np.ones(flags["any"].shape) if weights is None else _np.broadcast_to(_np.asarray(weights, float), flags["any"].shape)
+        tot = w.sum()
+        lines = []
+        for k in ("energy_low", "energy_high", "phi_low", "phi_high", "size", "below_monomer", "any"):
+            share = (w * flags[k]).sum() / tot if tot > 0 else 0.0
+            lines.append(f"{k:14s} {100 * share:6.2f} %")
+        return "\n".join(lines)
+
+    # --- sampling ----------------------------------------------------------------------------
+
+    def sample_many(self, m1, m2, phi1, phi2, v, seed=1):
+        """Fragments of many collisions in one call (inputs broadcast like numpy; collision k
+        uses seed + k, so each is reproducible on its own). Returns a dict of flat arrays:
+        collision (index into the flattened inputs), monomers, phi, component, and branch
+        (one per collision)."""
+        arrs = _np.broadcast_arrays(*(_np.asarray(x, float) for x in (m1, m2, phi1, phi2, v)))
+        flat = [x.ravel() for x in arrs]
+        coll, mono, ph, comp, br = [], [], [], [], []
+        for k in range(flat[0].size):
+            f = self.sample(*(float(x[k]) for x in flat), seed=int(seed) + k)
+            coll.append(_np.full(f["monomers"].size, k, dtype=_np.int64))
+            mono.append(f["monomers"])
+            ph.append(f["phi"])
+            comp.append(f["component"])
+            br.append(BRANCHES.index(f["branch"]))
+        cat = lambda xs, dt: _np.concatenate(xs) if xs else _np.zeros(0, dt)
+        return {"collision": cat(coll, _np.int64), "monomers": cat(mono, _np.int64), "phi": cat(ph, float),
+                "component": cat(comp, _np.int8), "branch": _np.array(br, dtype=_np.int8).reshape(arrs[0].shape)}
+
+
+__all__ = ["Recipe", "read_table", "write_table", "log_grid_edges", "table_dir", "BRANCHES", "TABLE_NAMES",
+           "TABLE_SETS", "RecipeError"]

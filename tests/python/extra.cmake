@@ -18,3 +18,11 @@ if(SAND_ENABLE_PYTHON AND TARGET sand_python)
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
   endif()
 endif()
+
+# sand.dustpy with DustPy itself (docs/dustpy.md): needs an interpreter that imports dustpy;
+# reported as skipped, with the reason, where there is none.
+if(SAND_ENABLE_PYTHON AND TARGET sand_python)
+  add_test(NAME python.dustpy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/dustpy_tests.sh ${Python3_EXECUTABLE})
+  set_tests_properties(python.dustpy PROPERTIES LABELS "python;dustpy" TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+endif()
