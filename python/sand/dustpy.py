@@ -198,10 +198,12 @@ class Mapping:
             na = used.size
             K = _np.concatenate(K_all)
             col = _np.concatenate(i_all)
-            A = _np.bincount((col * na + a) * nm + K, weights=_np.concatenate(v_all), minlength=nm * na * nm)
+            # A[K, a, i]: weight of shape (node a, top bin K) in column i; K first so that the
+            # cumulative sum runs over whole contiguous rows
+            A = _np.bincount((K * na + a) * nm + col, weights=_np.concatenate(v_all), minlength=nm * na * nm)
             A = A.reshape(nm, na, nm)
-            R = _np.cumsum(A[:, :, ::-1], axis=2)[:, :, ::-1]  # R[i, a, l] = sum_{K >= l} A[i, a, K]
-            J += _np.einsum("al,ial->li", self.mq[used], R)
+            R = _np.cumsum(A[::-1], axis=0)[::-1]  # R[l, a, i] = sum_{K >= l} A[K, a, i]
+            J += _np.einsum("al,lai->li", self.mq[used], R)
         return J
 
     def mass_balance(self, r):
@@ -499,6 +501,7 @@ class Coupling:
         self.builds = 0
         self._key = None
         self._saved = None
+        self._cache = None
 
     # inputs and refresh
     def _inputs(self):
@@ -527,12 +530,21 @@ class Coupling:
         return self.refresh().p_frag_matrix()
 
     def _frag_blocks(self, Sigma):
+        """The per-cell fragmentation Jacobians for this Sigma; the last ones are kept, since
+        the S.coag of one step's end and the Jacobian of the next step's start see the same
+        Sigma and kernel."""
         sim = self.sim
         mp = self.refresh()
         Kf = _np.asarray(sim.dust.kernel) * _np.asarray(sim.dust.p.frag)
-        Sig = _np.asarray(Sigma)
+        Sig = _np.array(Sigma)
         floor = _np.asarray(sim.dust.SigmaFloor)
-        return [(r, mp.frag_jacobian(r, Kf[r], Sig[r], floor[r])) for r in range(1, mp.nr - 1)]
+        c = self._cache
+        if c is not None and c[0] is mp and _np.array_equal(c[1], Sig) and _np.array_equal(c[2], Kf) \
+                and _np.array_equal(c[3], floor):
+            return c[4]
+        blocks = [(r, mp.frag_jacobian(r, Kf[r], Sig[r], floor[r])) for r in range(1, mp.nr - 1)]
+        self._cache = (mp, Sig, Kf, floor.copy(), blocks)
+        return blocks
 
     def S_coag(self, sim, Sigma=None):
         """DustPy's sticking (its own Fortran, with no fragmentation kernel) + sand's fragments."""
