@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/contacts.hpp"
@@ -100,6 +102,121 @@ double touching_separation(std::span<const Vec3> projectile, std::span<const Vec
   return std::isfinite(best) ? best : -1.0;
 }
 
+std::size_t place_contacts_at_equilibrium(std::vector<Vec3>& x, double radius, double delta_0) {
+  const std::size_t n = x.size();
+  if (n < 2) return 0;
+  const double reach = 2.0 * radius * (1.0 + kBondTolerance);
+  CellGrid grid(reach);
+  grid.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i) grid.insert(i, x[i]);
+  std::vector<std::vector<std::uint32_t>> adjacent(n);
+  std::size_t contacts = 0;
+  for (std::uint32_t i = 0; i < n; ++i)
+    grid.for_each_near(x[i], [&](std::uint32_t j) {
+      if (j <= i || norm(x[i] - x[j]) >= reach) return;
+      adjacent[i].push_back(j);
+      adjacent[j].push_back(i);
+      ++contacts;
+    });
+  if (contacts != n - 1) return 0;  // not a tree (loops, or several pieces): the relaxation's job
+  // Breadth-first from monomer 0: a child moves with its parent's shift plus delta_0 along the
+  // bond towards the parent, so every bond ends at 2a - delta_0 and nothing else in its subtree moves
+  // relative to it.
+  std::vector<Vec3> shift(n);
+  std::vector<char> seen(n, 0);
+  std::vector<std::uint32_t> queue{0};
+  seen[0] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t p = queue[head];
+    for (std::uint32_t c : adjacent[p]) {
+      if (seen[c]) continue;
+      seen[c] = 1;
+      const Vec3 towards_parent = x[p] - x[c];
+      shift[c] = shift[p] + towards_parent * (delta_0 / norm(towards_parent));
+      queue.push_back(c);
+    }
+  }
+  if (queue.size() != n) return 0;
+  std::vector<Vec3> moved(n);
+  for (std::size_t i = 0; i < n; ++i) moved[i] = x[i] + shift[i];
+  // The shifts add up along paths, so a pair that was just out of contact (a gap below a few
+  // delta_0 / 2a = 1.6e-4 for quartz) can end inside the bonding reach. The set-up bonds it: a
+  // loop closes, as the dynamic pull-in would have closed it, with a small residual force that
+  // the relaxation takes out.
+  x = std::move(moved);
+  return n - 1;
+}
+
+namespace {
+
+/// The aggregates of a spec, measured and oriented from the collision seed, and where they touch.
+struct Oriented {
+  aggregate::Aggregate a, b;
+  aggregate::Structure sa, sb;
+  std::vector<Vec3> pa, pb;  // rotated about their centres
+  double b_max = 0, impact_parameter = 0, x_touch = -1;
+};
+
+Oriented orient(const CollisionSpec& spec) {
+  Oriented o;
+  const Material& mat = spec.material;
+  o.a = load_source(spec.projectile, mat, spec.seed, 1);
+  o.b = load_source(spec.target, mat, spec.seed, 2);
+  const double delta_0 = derive(mat).delta_0;
+  place_contacts_at_equilibrium(o.a.positions, mat.radius, delta_0);
+  place_contacts_at_equilibrium(o.b.positions, mat.radius, delta_0);
+  aggregate::MeasureOptions mo;
+  o.sa = aggregate::measure(o.a, mo);
+  o.sb = aggregate::measure(o.b, mo);
+  // Uniformly random orientations from the collision seed.
+  Rng rng(Rng::mix(spec.seed, 100));
+  o.pa = rotated_about_centre(o.a.positions, rng.rotation());
+  o.pb = rotated_about_centre(o.b.positions, rng.rotation());
+  o.b_max = o.sa.r_out + o.sb.r_out;
+  o.impact_parameter = spec.b_frac * o.b_max;
+  o.x_touch = touching_separation(o.pa, o.pb, o.impact_parameter, mat.radius);
+  return o;
+}
+
+}  // namespace
+
+Geometry geometry(const CollisionSpec& spec) {
+  const Oriented o = orient(spec);
+  Geometry g;
+  g.n1 = o.a.size();
+  g.n2 = o.b.size();
+  g.phi1 = o.sa.phi_sigma;
+  g.phi2 = o.sb.phi_sigma;
+  g.r_out1 = o.sa.r_out;
+  g.r_out2 = o.sb.r_out;
+  g.b_max = o.b_max;
+  g.impact_parameter = o.impact_parameter;
+  g.will_touch = o.x_touch > 0.0;
+  return g;
+}
+
+void require_whole(std::span<const std::pair<std::uint32_t, std::uint32_t>> contacts, std::size_t n1, std::size_t n2,
+                   const CollisionSpec& spec) {
+  const std::vector<int> labels = connected_components(n1 + n2, contacts);
+  for (int which = 0; which < 2; ++which) {
+    const std::size_t lo = which == 0 ? 0 : n1, hi = which == 0 ? n1 : n1 + n2;
+    std::map<int, std::size_t> sizes;
+    for (std::size_t i = lo; i < hi; ++i) ++sizes[labels[i]];
+    if (sizes.size() <= 1) continue;
+    std::vector<std::size_t> v;
+    for (const auto& [label, n] : sizes) v.push_back(n);
+    std::sort(v.rbegin(), v.rend());
+    const AggregateSource& src = which == 0 ? spec.projectile : spec.target;
+    const std::string name = !src.file.empty() ? "'" + src.file + "'"
+                             : src.monomers    ? std::string("the given monomers")
+                                               : fmt::format("{} n={} seed={}", src.generator.method, src.generator.n,
+                                                             src.generator.seed);
+    throw Error(fmt::format("collide: set-up: the {} ({}) split into {} pieces of {} monomers while its contacts "
+                            "relaxed to the JKR equilibrium (collision seed {}); no collision was run",
+                            which == 0 ? "projectile" : "target", name, v.size(), fmt::join(v, ", "), spec.seed));
+  }
+}
+
 SetUp set_up(const CollisionSpec& spec) {
   const auto t0 = std::chrono::steady_clock::now();
   auto since = [](std::chrono::steady_clock::time_point t) {
@@ -109,22 +226,16 @@ SetUp set_up(const CollisionSpec& spec) {
   const Material& mat = spec.material;
   const DerivedConstants dc = derive(mat);
   const double r = mat.radius;
-  const aggregate::Aggregate a = load_source(spec.projectile, mat, spec.seed, 1);
-  const aggregate::Aggregate b = load_source(spec.target, mat, spec.seed, 2);
-  set.n1 = a.size();
-  set.n2 = b.size();
-  aggregate::MeasureOptions mo;
-  set.projectile_structure = aggregate::measure(a, mo);
-  set.target_structure = aggregate::measure(b, mo);
-
-  // Uniformly random orientations from the collision seed.
-  Rng rng(Rng::mix(spec.seed, 100));
-  const std::vector<Vec3> pa = rotated_about_centre(a.positions, rng.rotation());
-  const std::vector<Vec3> pb = rotated_about_centre(b.positions, rng.rotation());
-
-  set.b_max = set.projectile_structure.r_out + set.target_structure.r_out;
-  set.impact_parameter = spec.b_frac * set.b_max;
-  const double x_touch = touching_separation(pa, pb, set.impact_parameter, r);
+  Oriented o = orient(spec);
+  set.n1 = o.a.size();
+  set.n2 = o.b.size();
+  set.projectile_structure = o.sa;
+  set.target_structure = o.sb;
+  const std::vector<Vec3>& pa = o.pa;
+  const std::vector<Vec3>& pb = o.pb;
+  set.b_max = o.b_max;
+  set.impact_parameter = o.impact_parameter;
+  const double x_touch = o.x_touch;
   set.will_touch = x_touch > 0.0;
   const double gap = 0.02 * r;  // just out of contact
   const double separation = set.will_touch ? x_touch + gap : set.b_max + gap;
@@ -161,8 +272,13 @@ SetUp set_up(const CollisionSpec& spec) {
   for (const auto& p : set.start_positions) sys.add_particle(p);
   sys.bond_touching_pairs(kBondTolerance);
 
-  // Relax: contacts made at touching distance pull in to the JKR equilibrium. Damped at a rate
-  // of 1/t_c (close to critical for the normal mode) until the kinetic energy is negligible
+  // Relax what is not yet at the JKR equilibrium: a tree aggregate's bonds were placed there
+  // (place_contacts_at_equilibrium), so this is the loops' and the files' pull-in from touching
+  // distance. Releasing that energy dynamically is what broke weak contacts (issue 22): a hub
+  // monomer pulled in by its other bonds drags a heavy branch hanging on one bond, and the bond
+  // carries the branch's inertia (light drag) or its drag (heavy drag) beyond F_c, so no drag
+  // rate is safe for every aggregate; require_whole below refuses what still splits. Damped at
+  // 1/t_c (close to critical for a pair's normal mode) until the kinetic energy is negligible
   // against the contact energy scale, so that no stored elastic energy heats the collision.
   const double kinetic_floor = 1e-6 * static_cast<double>(set.n1 + set.n2) * dc.F_c * dc.delta_c;
   sys.set_relaxation_damping(1.0 / dc.t_c);
@@ -173,6 +289,8 @@ SetUp set_up(const CollisionSpec& spec) {
     set.relax_steps += chunk;
     if (set.relax_steps >= 4 * chunk && sys.energy().kinetic() < kinetic_floor) break;
   }
+  // Each aggregate must still be one piece: a split here would be an outcome nobody asked for.
+  require_whole(sys.contacts(), set.n1, set.n2, spec);
   sys.set_relaxation_damping(0.0);
   set.relax_time = sys.time();
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <span>
 #include <vector>
 
@@ -51,6 +52,34 @@ inline constexpr double kSnapTolerance = 1e-4;
 /// returns a negative value if the straight-line paths never bring two monomers within 2r.
 [[nodiscard]] double touching_separation(std::span<const Vec3> projectile, std::span<const Vec3> target, double b,
                                          double radius);
+
+/// The straight-line geometry of a collision, without running it: the aggregates loaded or
+/// generated and oriented exactly as set_up does (same seed, same rotations), b_max and whether
+/// the paths bring two monomers into contact. Below sticking energies this alone sets the
+/// outcome (a hit sticks, a miss leaves two bodies), so the b-weighted miss fraction f of a
+/// class predicts the low-energy M_G = 1 - f/2 before any dynamics is run (docs/reproduction.md).
+struct Geometry {
+  std::size_t n1 = 0, n2 = 0;
+  double phi1 = 0, phi2 = 0;      // phi_sigma of projectile and target (exact area, as set_up)
+  double r_out1 = 0, r_out2 = 0;  // [cm]
+  double b_max = 0, impact_parameter = 0;  // [cm]
+  bool will_touch = false;
+};
+[[nodiscard]] Geometry geometry(const CollisionSpec& spec);
+
+/// Moves the monomers of a tree aggregate (contacts within 2a (1 + kBondTolerance), exactly
+/// N - 1 of them, one piece) so that every contact sits at the JKR equilibrium overlap delta_0:
+/// the set-up then bonds contacts that carry no force, and no pull-in energy is released before
+/// the collision. Returns the contacts placed, or 0 with x unchanged for an aggregate with loops
+/// or several pieces. A pair just out of contact can end within bonding reach (the shifts add up
+/// along the tree); the set-up then bonds it, as the pull-in would have.
+std::size_t place_contacts_at_equilibrium(std::vector<Vec3>& x, double radius, double delta_0);
+
+/// Throws sand::Error naming the aggregate, its pieces' sizes and the collision seed when the
+/// projectile (monomers 0..n1-1) or the target (n1..n1+n2-1) is not one connected piece of the
+/// contact graph. set_up calls it after the relaxation: an aggregate never splits silently.
+void require_whole(std::span<const std::pair<std::uint32_t, std::uint32_t>> contacts, std::size_t n1, std::size_t n2,
+                   const CollisionSpec& spec);
 
 [[nodiscard]] SetUp set_up(const CollisionSpec& spec);
 
