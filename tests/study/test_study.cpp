@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "sand/core/error.hpp"
@@ -101,6 +102,53 @@ TEST(Study, OrientationsShareAggregatesUnlessAskedOtherwise) {
   std::string per = std::string("aggregate_per_orientation = true\n") + kStudy;
   const auto u = expand(parse_study(per, "s.toml"));
   EXPECT_NE(u[0].spec.target.generator.seed, u[1].spec.target.generator.seed);
+}
+
+TEST(Study, RealisationsAreNewAggregatesAtTheSameOrientations) {
+  const auto one = expand(parse_study(kStudy, "s.toml"));
+  const auto three = expand(parse_study(std::string("realisations = 3\n") + kStudy, "s.toml"));
+  ASSERT_EQ(three.size(), 3 * one.size());
+  // Innermost: orientation, then realisation. Realisation 0 keeps the one-realisation aggregates.
+  const int k = 3;  // orientations
+  EXPECT_EQ(three[0].realisation, 0);
+  EXPECT_EQ(three[k].realisation, 1);
+  EXPECT_EQ(three[k].orientation, 0);
+  EXPECT_EQ(three[0].spec.target.generator.seed, one[0].spec.target.generator.seed);
+  std::set<std::uint64_t> targets, projectiles;
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(three[r * k].spec.target.generator.seed, three[r * k + 1].spec.target.generator.seed);
+    targets.insert(three[r * k].spec.target.generator.seed);
+    projectiles.insert(three[r * k].spec.projectile.generator.seed);
+  }
+  EXPECT_EQ(targets.size(), 3u);
+  EXPECT_EQ(projectiles.size(), 3u);
+  std::set<std::string> ids;
+  for (const auto& t : three) ids.insert(t.id);
+  EXPECT_EQ(ids.size(), three.size());
+  // A study that says realisations = 1 is the study that says nothing: same ids and seeds.
+  const auto explicit_one = expand(parse_study(std::string("realisations = 1\n") + kStudy, "s.toml"));
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(explicit_one[i].id, one[i].id);
+    EXPECT_EQ(explicit_one[i].seed, one[i].seed);
+  }
+  EXPECT_NE(error_of(std::string("realisations = 0\n") + kStudy).find("realisations"), std::string::npos);
+}
+
+TEST(Study, SharedOrientationsGiveEveryVelocityTheSameGeometry) {
+  const auto per = expand(parse_study(kStudy, "s.toml"));
+  const auto shared = expand(parse_study(std::string("shared_orientations = true\n") + kStudy, "s.toml"));
+  ASSERT_EQ(per.size(), shared.size());
+  // Same class, ratio, b and orientation at the two velocities: one seed when shared, two when not.
+  auto find = [](const std::vector<sand::study::Task>& ts, double v, double b, int k) {
+    for (const auto& t : ts)
+      if (t.class_name == "a" && t.mass_ratio == 1.0 && t.velocity == v && t.b_frac == b && t.orientation == k) return t;
+    throw std::runtime_error("no such task");
+  };
+  EXPECT_EQ(find(shared, 100.0, 0.5, 1).seed, find(shared, 250.0, 0.5, 1).seed);
+  EXPECT_NE(find(shared, 100.0, 0.5, 1).id, find(shared, 250.0, 0.5, 1).id);
+  EXPECT_NE(find(shared, 100.0, 0.5, 1).seed, find(shared, 100.0, 0.5, 2).seed);
+  EXPECT_NE(find(shared, 100.0, 0.0, 1).seed, find(shared, 100.0, 0.5, 1).seed);
+  EXPECT_NE(find(per, 100.0, 0.5, 1).seed, find(per, 250.0, 0.5, 1).seed);
 }
 
 TEST(Study, SharesPartitionTheTasks) {

@@ -153,6 +153,7 @@ nlohmann::json Task::to_json(const Study& study) const {
                       {"velocity", velocity},
                       {"b_frac", b_frac},
                       {"orientation", orientation},
+                      {"realisation", realisation},
                       {"model", physics::name(model)},
                       {"seed", seed},
                       {"m0", d.mass},
@@ -189,6 +190,12 @@ void parse_settings(const toml::table& root, Ctx& ctx, Study& st, const std::str
     st.orientations = static_cast<int>(k);
   }
   if (auto n = root.get("aggregate_per_orientation")) st.aggregate_per_orientation = ctx.boolean(*n, "aggregate_per_orientation");
+  if (auto n = root.get("realisations")) {
+    const auto k = ctx.integer(*n, "realisations");
+    if (k < 1 || k > 10000) ctx.fail(*n, fmt::format("key 'realisations': must be in [1, 10000], got {}", k));
+    st.realisations = static_cast<int>(k);
+  }
+  if (auto n = root.get("shared_orientations")) st.shared_orientations = ctx.boolean(*n, "shared_orientations");
   if (auto n = root.get("material")) {
     st.material_spec = ctx.string(*n, "material");
     try {
@@ -392,7 +399,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     ctx.fail(e.source(), std::string(e.description()));
   }
   ctx.check_keys(root,
-                 {"name", "seed", "orientations", "aggregate_per_orientation", "material", "max_sim_time",
+                 {"name", "seed", "orientations", "aggregate_per_orientation", "realisations", "shared_orientations", "material", "max_sim_time",
                   "max_wall_seconds", "velocities", "b_frac", "mass_ratios", "models", "engine", "aggregate"},
                  "the study");
   Study st;
@@ -419,14 +426,15 @@ std::vector<Task> expand(const Study& st) {
   constexpr double kMaxTasks = 1e6;
   const double count = static_cast<double>(st.classes.size()) * static_cast<double>(st.models.size()) *
                        static_cast<double>(st.mass_ratios.size()) * static_cast<double>(st.velocities.size()) *
-                       static_cast<double>(st.b_fracs.size()) * static_cast<double>(st.orientations);
+                       static_cast<double>(st.b_fracs.size()) * static_cast<double>(st.orientations) *
+                       static_cast<double>(st.realisations);
   if (count > kMaxTasks)
     throw Error(fmt::format("{}: the study has {:.4g} collisions (classes x models x mass_ratios x velocities x b_frac x "
-                            "orientations), more than the limit of {:.0g}; split it into several studies",
+                            "realisations x orientations), more than the limit of {:.0g}; split it into several studies",
                             st.path.empty() ? st.name : st.path, count, kMaxTasks));
   std::vector<Task> tasks;
   tasks.reserve(st.classes.size() * st.models.size() * st.mass_ratios.size() * st.velocities.size() * st.b_fracs.size() *
-                static_cast<std::size_t>(st.orientations));
+                static_cast<std::size_t>(st.orientations) * static_cast<std::size_t>(st.realisations));
   for (const auto& c : st.classes) {
    for (const physics::ContactModel model : st.models) {
     const bool from_file = !c.file.empty();
@@ -436,6 +444,7 @@ std::vector<Task> expand(const Study& st) {
       if (!from_file) n_p = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(ratio * static_cast<double>(c.generator.n))));
       for (double v : st.velocities) {
         for (double b : st.b_fracs) {
+          for (int r = 0; r < st.realisations; ++r) {
           for (int k = 0; k < st.orientations; ++k) {
             Task t;
             t.index = tasks.size();
@@ -445,9 +454,16 @@ std::vector<Task> expand(const Study& st) {
             t.velocity = v;
             t.b_frac = b;
             t.orientation = k;
+            t.realisation = r;
             t.model = model;
-            // The seed does not depend on the model: every model sees the same orientations.
-            const std::string key = fmt::format("{}|{}|{}|{}|{}", c.name, from_file ? "file" : num(ratio), num(v), num(b), k);
+            // The seed does not depend on the model: every model sees the same orientations; with
+            // shared_orientations not on the velocity either. A study of one realisation keeps the
+            // keys (and so the seeds and ids) of the studies written before realisations existed.
+            const std::string replicate = st.realisations > 1 ? fmt::format("{}|r{}", k, r) : std::to_string(k);
+            const std::string key =
+                st.shared_orientations
+                    ? fmt::format("{}|{}|{}|{}|shared", c.name, from_file ? "file" : num(ratio), num(b), replicate)
+                    : fmt::format("{}|{}|{}|{}|{}", c.name, from_file ? "file" : num(ratio), num(v), num(b), replicate);
             t.seed = string_seed(st.seed, "task:" + key) | 1ULL;
             auto& s = t.spec;
             s.velocity = v;
@@ -462,8 +478,10 @@ std::vector<Task> expand(const Study& st) {
               s.target.file = c.file;
               s.projectile.file = c.projectile_file.empty() ? c.file : c.projectile_file;
             } else {
-              // Same aggregates for every orientation of a point unless aggregate_per_orientation.
-              const std::uint64_t salt = st.aggregate_per_orientation ? static_cast<std::uint64_t>(k) : 0;
+              // Same aggregates for every orientation of a realisation unless aggregate_per_orientation.
+              const std::uint64_t salt = st.aggregate_per_orientation
+                                             ? static_cast<std::uint64_t>(r * st.orientations + k)
+                                             : static_cast<std::uint64_t>(r);
               s.target.generator = c.generator;
               s.target.generator.seed = Rng::mix(c.seed, 2 * salt) | 1ULL;
               s.projectile.generator = c.generator;
@@ -477,6 +495,7 @@ std::vector<Task> expand(const Study& st) {
             ident["class"] = c.name;
             t.id = fmt::format("{:016x}", fnv1a64(ident.dump()));
             tasks.push_back(std::move(t));
+          }
           }
         }
       }

@@ -6,7 +6,7 @@
 /// the relative velocity v, the aggregate class (its filling factor phi_sigma), the impact
 /// parameter b/b_max (b_max = R_out,1 + R_out,2) and the mass ratio m1/m2, with six orientations
 /// per parameter point. A study file lists these axes; expand() forms their product
-///   class x contact model x mass ratio x velocity x b/b_max x orientation
+///   class x contact model x mass ratio x velocity x b/b_max x realisation x orientation
 /// in that order. Each task gets a stable id (64-bit FNV-1a hash of its canonical inputs, as 16
 /// hex digits) and a seed derived from the study seed and the task's *values* (not its position),
 /// so adding a velocity to a study does not change the ids or seeds of the existing tasks.
@@ -40,6 +40,14 @@ struct Study {
   std::uint64_t seed = 1;
   int orientations = 6;                // per parameter point (the seed uses 6)
   bool aggregate_per_orientation = false;  // new aggregates (not only orientations) per orientation
+  /// Aggregate realisations per class: each realisation is a new pair of generated aggregates
+  /// (new generator seeds), run at every orientation. Replicates of a cell = realisations x
+  /// orientations; the bootstrap treats each (realisation, orientation) as one replicate.
+  int realisations = 1;
+  /// true: a replicate's orientation seed does not depend on the velocity, so every velocity of a
+  /// class sees the same geometry (the seed's low-energy M_G rows repeat to the digit, as if it
+  /// did); false (older studies): a seed per task.
+  bool shared_orientations = false;
   std::string material_spec = "quartz";
   Material material = Material::quartz();
   physics::EngineOptions engine;       // threads is always 1: one collision per core
@@ -61,6 +69,7 @@ struct Task {
   double velocity = 0.0;               // [cm/s]
   double b_frac = 0.0;
   int orientation = 0;
+  int realisation = 0;                 // aggregate realisation (0 when the study has one)
   physics::ContactModel model = physics::default_contact_model();
   std::uint64_t seed = 0;
   std::size_t n_projectile = 0, n_target = 0;  // 0 when read from files (known after the run)
