@@ -385,6 +385,40 @@ TEST(Bootstrap, IntervalOfAStratifiedMeanHasItsStandardError) {
   for (const char* q : kIntervalQuantities) EXPECT_EQ(p.interval.count(q), 1u) << q;
 }
 
+// With several realisations the aggregates of one realisation are the same at every b: a
+// realisation that keeps more mass keeps it at every b. The interval must then be the standard
+// error of the realisation means (R = 6 of them), not the much narrower one of independent strata.
+TEST(Bootstrap, RealisationsAreDrawnAsClusters) {
+  std::vector<json> rs;
+  int id = 0;
+  const int R = 6, O = 2;
+  std::vector<double> means;
+  for (int r = 0; r < R; ++r) {
+    const int L = 50 + 8 * r;  // the realisation's largest fragment, the same at every b
+    means.push_back(L / 100.0);
+    for (double b : {0.0, 0.5, 0.9})
+      for (int k = 0; k < O; ++k) {
+        json rec = record(std::to_string(id++), b, k, {{L, 0.2}, {100 - L, 0.2}});
+        rec["task"]["realisation"] = r;
+        rs.push_back(rec);
+      }
+  }
+  FitOptions o;
+  o.bootstrap = 20000;
+  const Analysis a = analyse(rs, o);
+  ASSERT_EQ(a.averaged.size(), 1u);
+  const Point& p = a.averaged[0];
+  EXPECT_TRUE(p.interval_complete);
+  const double mean = sum(means) / R;
+  double s2 = 0;
+  for (double m : means) s2 += (m - mean) * (m - mean);
+  const double se = std::sqrt(s2 / (R - 1) / R);
+  EXPECT_NEAR(p.fit.largest_fraction, mean, 1e-12);
+  const auto& iv = p.interval.at("largest_fraction");
+  // 5 of 6 drawn: a near-normal, slightly discrete spread; per-stratum draws would give ~0.4 se.
+  EXPECT_NEAR(0.5 * (iv.hi - iv.lo) / se, 1.0, 0.1) << "lo " << iv.lo << " hi " << iv.hi << " se " << se;
+}
+
 TEST(Bootstrap, OneOrientationGivesNoSpreadAndIsMarkedIncomplete) {
   FitOptions o;
   o.bootstrap = 200;

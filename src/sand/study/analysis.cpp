@@ -67,6 +67,7 @@ Collision collision_from_record(const nlohmann::json& r) {
   c.velocity = num_or(t, "velocity", NAN);
   c.b_frac = num_or(t, "b_frac", 0.0);
   c.orientation = t.value("orientation", 0);
+  c.realisation = t.value("realisation", 0);
   c.miss = r.contains("classification") && r["classification"].is_string() && r["classification"] == "miss";
   c.settled = !r.contains("settled") || !r["settled"].is_boolean() || r["settled"].get<bool>();
   c.fake = r.contains("fake") && r["fake"].is_boolean() && r["fake"].get<bool>();
@@ -319,11 +320,58 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
   std::map<std::string, std::vector<double>> draws;
   p.interval_complete = true;
   for (const auto& [w, list] : strata) p.interval_complete = p.interval_complete && list.size() > 1;
+  // Several aggregate realisations: a realisation's aggregates are the same at every b, so its
+  // collisions are not independent across the strata. Two stages then: draw R - 1 of the R
+  // realisations with replacement (the clusters, as McCarthy & Snowden's n - 1 below), and within
+  // each drawn realisation, at every b, m - 1 of its m orientations there. The spread between
+  // realisations then enters whole, where the per-stratum draws would dilute it over the strata.
+  // One realisation (and older records): the orientations of each stratum are drawn on their own.
+  std::set<int> realisations;
+  for (const auto& [w, list] : strata)
+    for (const Collision* c : list) realisations.insert(c->realisation);
+  // stratum -> realisation -> its collisions there
+  std::vector<std::map<int, std::vector<const Collision*>>> by_realisation(strata.size());
+  for (std::size_t s = 0; s < strata.size(); ++s)
+    for (const Collision* c : strata[s].second) by_realisation[s][c->realisation].push_back(c);
+  bool clustered = realisations.size() > 1;
+  for (const auto& m : by_realisation) clustered = clustered && m.size() == realisations.size();
+  const std::vector<int> units(realisations.begin(), realisations.end());
+  if (clustered) {
+    p.interval_complete = true;
+    for (const auto& m : by_realisation)
+      for (const auto& [r, list] : m) p.interval_complete = p.interval_complete && list.size() > 1;
+  }
   std::vector<const Collision*> cs;
   std::vector<double> ws;
+  std::vector<int> drawn;
+  std::vector<const Collision*> in_stratum;
   for (int r = 0; r < o.bootstrap; ++r) {
     cs.clear();
     ws.clear();
+    if (clustered) {
+      const std::size_t n = units.size();
+      drawn.clear();
+      for (std::size_t i = 0; i + 1 < n; ++i) drawn.push_back(units[rng.below(n)]);
+      for (std::size_t s = 0; s < strata.size(); ++s) {
+        in_stratum.clear();
+        for (int u : drawn) {
+          const auto& list = by_realisation[s].at(u);
+          const std::size_t m = list.size(), picks = m > 1 ? m - 1 : 1;
+          for (std::size_t i = 0; i < picks; ++i) in_stratum.push_back(m > 1 ? list[rng.below(m)] : list.front());
+        }
+        std::size_t pos = 0;
+        for (int u : drawn) {
+          const std::size_t m = by_realisation[s].at(u).size(), picks = m > 1 ? m - 1 : 1;
+          for (std::size_t i = 0; i < picks; ++i, ++pos) {
+            const Collision* c = in_stratum[pos];
+            if (o.drops_misses(p.mass_ratio) && c->miss) continue;
+            cs.push_back(c);
+            // Each drawn realisation carries the same weight at b, whatever its orientation count.
+            ws.push_back(strata[s].first / static_cast<double>(drawn.size() * picks));
+          }
+        }
+      }
+    } else {
     for (const auto& [w, list] : strata) {
       // n - 1 draws from the n orientations of a stratum (McCarthy & Snowden 1985): the spread
       // of a stratified mean then matches its unbiased variance estimate, where n draws would
@@ -336,6 +384,7 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
         cs.push_back(c);
         ws.push_back(w / static_cast<double>(draws));
       }
+    }
     }
     if (cs.empty()) continue;
     const double wsum = std::accumulate(ws.begin(), ws.end(), 0.0);

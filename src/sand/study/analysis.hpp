@@ -61,6 +61,7 @@ struct Collision {
   double mass_ratio = 1;     // nominal m_p / m_t (N1/N2 for file classes)
   double velocity = 0, b_frac = 0;
   int orientation = 0;
+  int realisation = 0;       // aggregate realisation (task.realisation; 0 in older records)
   double n1 = 0, n2 = 0;     // projectile and target monomers
   double phi_ini = 0;        // (N1 phi1 + N2 phi2) / (N1 + N2)
   /// What the large fragments' phi is divided by in phi_ratio: phi_ini (seed eq. psig-mw) when
