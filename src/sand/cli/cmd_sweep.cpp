@@ -4,7 +4,9 @@
 // dynamic work queue and the only writer), or one deterministic share of a job array.
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -17,7 +19,9 @@
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/collision/collision.hpp"
+#include "sand/collision/setup.hpp"
 #include "sand/core/error.hpp"
+#include "sand/study/analysis.hpp"
 #include "sand/study/results.hpp"
 #include "sand/study/study.hpp"
 #include "sand/study/sweep.hpp"
@@ -34,7 +38,7 @@ struct SweepArgs {
   std::string output;
   int jobs = 0;
   long task_index = -1, task_count = -1;
-  bool reduce = false, list = false, mpi_off = false;
+  bool reduce = false, list = false, mpi_off = false, geometry = false;
   double fake = -1;
   double progress_interval = 10;
 };
@@ -189,6 +193,75 @@ bool run_mpi(const SweepArgs& a, const study::Study& st, const std::vector<study
 }
 #endif
 
+/// --geometry: the straight-line geometry of every collision of the study (no dynamics), and per
+/// class the b-weighted miss fraction f and the M_G it implies below sticking energies, 1 - f/2
+/// (a hit sticks into one body of mass 1, a miss leaves two of 0.5). With shared_orientations the
+/// geometry is the same at every velocity, so only the first velocity is evaluated.
+void print_geometry(const study::Study& st, const std::vector<study::Task>& tasks, int jobs) {
+  std::vector<const study::Task*> todo;
+  for (const auto& t : tasks)
+    if (!st.shared_orientations || t.velocity == st.velocities.front()) todo.push_back(&t);
+  std::vector<collision::Geometry> out(todo.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::string> errors(todo.size());
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < todo.size();) {
+      try {
+        out[i] = collision::geometry(todo[i]->spec);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+  };
+  const int n_threads = std::max(1, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n_threads; ++k) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  for (std::size_t i = 0; i < todo.size(); ++i)
+    if (!errors[i].empty()) throw Error(fmt::format("--geometry: task {} ({}): {}", todo[i]->id, todo[i]->class_name, errors[i]));
+  // class|ratio -> b -> (misses, collisions), and the mean phi of the aggregates.
+  struct Tally {
+    std::map<double, std::pair<int, int>> by_b;
+    double phi = 0, r_out_over_b = 0;
+    int n = 0;
+    std::size_t n_target = 0, n_projectile = 0;
+  };
+  std::map<std::pair<std::string, double>, Tally> tally;
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const study::Task& t = *todo[i];
+    Tally& y = tally[{t.class_name, t.mass_ratio.value_or(0.0)}];
+    auto& [miss, n] = y.by_b[t.b_frac];
+    miss += out[i].will_touch ? 0 : 1;
+    ++n;
+    y.phi += 0.5 * (out[i].phi1 + out[i].phi2);
+    ++y.n;
+    y.n_target = out[i].n2;
+    y.n_projectile = out[i].n1;
+  }
+  std::fprintf(stderr, "%-16s %6s %6s %5s  %-40s %7s %8s\n", "class", "ratio", "N", "phi", "misses per b", "f", "M_G(low)");
+  for (const auto& [key, y] : tally) {
+    std::vector<double> bs, miss_share;
+    std::string per_b;
+    for (const auto& [b, mn] : y.by_b) {
+      bs.push_back(b);
+      miss_share.push_back(static_cast<double>(mn.first) / mn.second);
+      per_b += fmt::format("{}/{} ", mn.first, mn.second);
+    }
+    const std::vector<double> w = study::b_weights(bs);
+    double f = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) f += w[k] * miss_share[k];
+    nlohmann::json j = {{"class", key.first},        {"mass_ratio", key.second},
+                        {"n_target", y.n_target},    {"n_projectile", y.n_projectile},
+                        {"phi_sigma_exact_mean", y.phi / y.n},
+                        {"b_frac", bs},              {"miss_share", miss_share},
+                        {"miss_fraction", f},        {"M_G_low_energy", 1.0 - 0.5 * f},
+                        {"collisions", y.n},         {"study", st.name}};
+    std::printf("%s\n", j.dump().c_str());
+    std::fprintf(stderr, "%-16s %6.3g %6zu %5.3f  %-40s %7.3f %8.3f\n", key.first.c_str(), key.second, y.n_target,
+                 y.phi / y.n, per_b.c_str(), f, 1.0 - 0.5 * f);
+  }
+}
+
 void run(const SweepArgs& a) {
   if (a.reduce) {
     if (a.positional.size() < 2) throw Error("--reduce OUT IN1 [IN2 ...]: give the output and at least one input");
@@ -213,6 +286,10 @@ void run(const SweepArgs& a) {
   }
   if ((index >= 0) != (count >= 0)) throw Error("--task-index and --task-count go together (or SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT)");
   const std::vector<study::Task> mine = count >= 0 ? study::share(tasks, static_cast<std::size_t>(index), static_cast<std::size_t>(count)) : tasks;
+  if (a.geometry) {
+    print_geometry(st, mine, a.jobs);
+    return;
+  }
   if (a.list) {
     for (const auto& t : mine) {
       nlohmann::json j = t.to_json(st);
@@ -261,6 +338,9 @@ void register_sweep(CLI::App& app) {
   cmd->add_option("--task-count", a->task_count, "job array: number of shares K (default SLURM_ARRAY_TASK_COUNT)")->transform(integer_in(1, 1000000000));
   cmd->add_flag("--reduce", a->reduce, "merge result files: sand sweep --reduce OUT IN1 IN2 ... (no duplicates)");
   cmd->add_flag("--list", a->list, "print the tasks (JSON lines with ids, seeds and specs) and exit");
+  cmd->add_flag("--geometry", a->geometry,
+                "no dynamics: per class the b-weighted miss fraction f of the study's own orientations and the "
+                "low-energy M_G = 1 - f/2 it implies (JSON lines on stdout, a table on stderr)");
   cmd->add_flag("--no-mpi", a->mpi_off, "do not use MPI even under mpirun");
   cmd->add_option("--progress-interval", a->progress_interval, "seconds between progress lines when not on a terminal")->check(real_in(0.0, 1e9, true));
   cmd->add_option("--fake", a->fake, "testing: replace each collision by a toy record after SECONDS x (0.5..1.5) of sleep")
