@@ -307,3 +307,37 @@ def test_attach_refuses_bad_fill():
     s = fake_sim(2.65)
     with pytest.raises(ValueError, match="fill"):
         sd.attach(s, fill=1.5)
+
+
+def test_mass_ratio_selects_local_erosion_or_global_fragmentation(recipe):
+    """At one velocity a partner 1/20 of the target is in the local branch (a remnant near the
+    target's bin, ejecta below the projectile's), one of 1/5 in the global branch (a Gaussian
+    large fragment): the mapping puts the mass where each branch says."""
+    m = dustpy_grid(per_decade=10, mmin=1e-11, mmax=1e-6)
+    nm = m.size
+    v = np.full((nm, nm), 300.0)
+    mp = sd.RecipeModel(recipe).build(m, 0.15, np.stack([v, v, v]))
+    i = int(np.argmin(np.abs(m - 2000 * recipe.m0)))
+    j_loc = i - 13  # mass ratio 10^-1.3 = 0.05
+    j_glo = i - 7   # mass ratio 10^-0.7 = 0.2
+    br = mp.info["branch"][1]
+    p_loc = np.nonzero((mp.ii == i) & (mp.jj == j_loc))[0][0]
+    p_glo = np.nonzero((mp.ii == i) & (mp.jj == j_glo))[0][0]
+    assert br[p_loc] == 1 and br[p_glo] == 2
+    F_loc, F_glo = mp.dense(1, [p_loc, p_glo])
+    # local: the remnant M - m_ej sits in the two bins around it, the ejecta below M/4
+    out = recipe.evaluate(m[i], m[j_loc], 0.15, 0.15, 300.0)
+    M = m[i] + m[j_loc]
+    ej = out["ejected_mass"][0]
+    k = int(np.searchsorted(m, M - ej) - 1)
+    assert F_loc[k] + F_loc[k + 1] == pytest.approx(1 - ej / M, rel=1e-12)
+    assert F_loc[k] * m[k + 1] / (F_loc[k + 1] * m[k]) == pytest.approx((m[k + 1] - (M - ej)) / ((M - ej) - m[k]))
+    top = int(np.searchsorted(sd.log_grid_edges(m), min(ej, M / 4), side="right") - 1)
+    assert top < k and F_loc[top + 1:k].sum() == 0.0  # the ejecta end in the bin of min(m_ej, M/4)
+    assert F_loc[: top + 1].sum() == pytest.approx(ej / M, rel=1e-12)
+    # global: the large fragments spread below the pair mass around M_G M (a Gaussian, not two bins)
+    out = recipe.evaluate(m[i], m[j_glo], 0.15, 0.15, 300.0)
+    assert (F_glo > 1e-3).sum() > 3
+    M = m[i] + m[j_glo]
+    big = np.where(m > M / 4, F_glo, 0.0)
+    assert abs(np.log10((big * m).sum() / big.sum() / (out["M_G"][0] * M))) < 0.1
