@@ -186,6 +186,48 @@ class PyRecipe {
     return d;
   }
 
+  /// Fragments of many collisions (inputs broadcast), collision k drawn with seed + k, in one
+  /// call with the GIL released: flat arrays collision, monomers, phi, component; branch per
+  /// collision.
+  py::dict sample_many(py::object m1, py::object m2, py::object phi1, py::object phi2, py::object v,
+                       std::uint64_t seed) const {
+    Inputs in = broadcast({m1, m2, phi1, phi2, v});
+    const double* p[5];
+    for (int k = 0; k < 5; ++k) p[k] = in.a[k].data();
+    std::vector<std::int64_t> coll, mono;
+    std::vector<double> phi;
+    std::vector<std::int8_t> comp;
+    py::array_t<std::int8_t> branch(in.shape);
+    std::int8_t* br = branch.mutable_data();
+    {
+      py::gil_scoped_release nogil;
+      for (py::ssize_t i = 0; i < in.n; ++i) {
+        const sr::Collision c{p[0][i], p[1][i], p[2][i], p[3][i], p[4][i]};
+        try {
+          r_.check(c);
+        } catch (const sand::Error& e) {
+          throw sand::Error(fmt::format("element {}: {}", i, e.what()));
+        }
+        const sr::Outcome o = r_.evaluate_unchecked(c);
+        br[i] = static_cast<std::int8_t>(o.branch);
+        for (const auto& f : r_.sample(o, seed + static_cast<std::uint64_t>(i))) {
+          coll.push_back(static_cast<std::int64_t>(i));
+          mono.push_back(f.monomers);
+          phi.push_back(f.phi);
+          comp.push_back(static_cast<std::int8_t>(f.component));
+        }
+      }
+    }
+    const auto n = static_cast<py::ssize_t>(mono.size());
+    py::dict d;
+    d["collision"] = py::array_t<std::int64_t>(n, coll.data());
+    d["monomers"] = py::array_t<std::int64_t>(n, mono.data());
+    d["phi"] = darray(n, phi.data());
+    d["component"] = py::array_t<std::int8_t>(n, comp.data());
+    d["branch"] = branch;
+    return d;
+  }
+
   [[nodiscard]] const sr::Recipe& recipe() const { return r_; }
 
  private:
@@ -247,6 +289,10 @@ void bind_recipe(py::module_& m) {
            py::arg("v"), py::arg("seed") = 1,
            "discrete fragments: dict monomers (int64, adding up to round(m1/m0)+round(m2/m0)), phi, component "
            "(0 power law, 1 Gaussian, 2 remnant), branch")
+      .def("sample_many", &PyRecipe::sample_many, py::arg("m1"), py::arg("m2"), py::arg("phi1"), py::arg("phi2"),
+           py::arg("v"), py::arg("seed") = 1,
+           "fragments of many collisions (inputs broadcast; collision k uses seed + k, the same fragments as "
+           "sample(..., seed=seed+k)): dict of flat arrays collision, monomers, phi, component; branch per collision")
       .def_property_readonly("m0", [](const PyRecipe& r) { return r.recipe().scales().m0; }, "monomer mass [g]")
       .def_property_readonly("E_roll", [](const PyRecipe& r) { return r.recipe().scales().E_roll; }, "[erg]")
       .def_property_readonly("E_br", [](const PyRecipe& r) { return r.recipe().scales().E_br; },

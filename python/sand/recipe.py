@@ -264,7 +264,10 @@ class Recipe(_r.Recipe):
         """Fragments of many collisions in one call (inputs broadcast like numpy; collision k
         uses seed + k, so each is reproducible on its own). Returns a dict of flat arrays:
         collision (index into the flattened inputs), monomers, phi, component, and branch
-        (one per collision)."""
+        (one per collision). One compiled loop with the GIL released."""
+        if hasattr(_r.Recipe, "sample_many"):
+            return super().sample_many(m1, m2, phi1, phi2, v, int(seed))
+        # a module built before the compiled sample_many: the same, one collision at a time
         arrs = _np.broadcast_arrays(*(_np.asarray(x, float) for x in (m1, m2, phi1, phi2, v)))
         flat = [x.ravel() for x in arrs]
         coll, mono, ph, comp, br = [], [], [], [], []

@@ -106,3 +106,13 @@ def test_bin_masses_edges(r):
     e = log_grid_edges([1e-11, 1e-10, 1e-9])
     B = r.bin_masses(1e-9, 1e-9, 0.155, 0.155, 500.0, e)
     assert B.sum() == pytest.approx(2e-9, rel=1e-12)
+
+
+def test_sample_many_is_the_compiled_loop(r):
+    """One compiled call for many collisions, each the same as sample(..., seed + k)."""
+    from sand._sand import recipe as compiled
+    assert hasattr(compiled.Recipe, "sample_many")
+    f = r.sample_many(np.full(50, 1500 * r.m0), 1000 * r.m0, 0.155, 0.155, 600.0, seed=11)
+    assert np.bincount(f["collision"], weights=f["monomers"]).tolist() == [2500.0] * 50
+    with pytest.raises(ValueError, match="element 1"):
+        r.sample_many([1e-9, -1.0], 1e-9, 0.155, 0.155, 600.0)

@@ -395,6 +395,34 @@ TEST(RecipeKernel, EveryPairHoldsItsMass) {
   EXPECT_THROW((void)sr::kernel(r, centres, {0.1, 0.2}, {300.0}), sand::Error);
 }
 
+TEST(RecipeKernel, BinsBelowAMonomerCollideAsMonomersOnRequest) {
+  // DustPy's grid starts at 1e-12 g, below a quartz monomer (2.4e-12 g)
+  const sr::Recipe& r = seed_recipe();
+  std::vector<double> centres;
+  for (int k = 0; k < 8; ++k) centres.push_back(1e-12 * std::pow(10.0, 0.5 * k));
+  try {
+    (void)sr::kernel(r, centres, {0.13}, {300.0});
+    ADD_FAILURE() << "a grid below one monomer must be refused by default";
+  } catch (const sand::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--below-monomer monomer"), std::string::npos) << e.what();
+  }
+  const sr::Kernel K = sr::kernel(r, centres, {0.13}, {300.0}, sr::BelowMonomer::monomer);
+  EXPECT_EQ(K.below_monomer_bins, 1u);  // 1e-12 g; 3.2e-12 g is above m0
+  // every pair keeps its own mass; the raised pairs are flagged outside the domain
+  for (std::size_t i = 0; i < 8; ++i)
+    for (std::size_t j = 0; j < 8; ++j) {
+      double sum = 0;
+      for (std::size_t k = 0; k < 8; ++k) sum += K.mass[(i * 8 + j) * 8 + k];
+      EXPECT_NEAR(sum, centres[i] + centres[j], 1e-12 * (centres[i] + centres[j]));
+      if (i == 0 || j == 0) EXPECT_EQ(K.in_domain[i * 8 + j], 0);
+    }
+  // the pairs above a monomer are the plain kernel's
+  const std::vector<double> upper(centres.begin() + 1, centres.end());
+  const sr::Kernel U = sr::kernel(r, upper, {0.13}, {300.0});
+  for (std::size_t i = 1; i < 8; ++i)
+    for (std::size_t j = 1; j < 8; ++j) EXPECT_EQ(K.branch[i * 8 + j], U.branch[(i - 1) * 7 + (j - 1)]);
+}
+
 TEST(RecipeInput, BadValuesNameTheArgument) {
   const double m = 1000 * m0();
   EXPECT_NE(error_of({-1.0, m, 0.1, 0.1, 100}).find("m1"), std::string::npos);

@@ -35,6 +35,7 @@ struct RecipeArgs {
   bool json = false;
   std::string kernel_out;
   std::string grid;  // MIN:MAX:N
+  std::string below_monomer = "error";  // --kernel: bins below one monomer: error or monomer
 };
 
 Material load_material(const std::string& spec) {
@@ -135,7 +136,10 @@ void run(const RecipeArgs& a) {
     const double phi = std::isnan(a.phi1) ? 0.155 : a.phi1;
     const double v = units::parse(a.v, Dimension::velocity, "--v");
     const std::vector<double> centres = parse_grid(a.grid);
-    const sr::Kernel K = sr::kernel(recipe, centres, {phi}, {v});
+    if (a.below_monomer != "error" && a.below_monomer != "monomer")
+      throw Error(fmt::format("--below-monomer must be 'error' or 'monomer', got '{}'", a.below_monomer));
+    const sr::Kernel K = sr::kernel(recipe, centres, {phi}, {v},
+                                    a.below_monomer == "monomer" ? sr::BelowMonomer::monomer : sr::BelowMonomer::error);
     const std::size_t n = K.n;
     sr::write_npy(a.kernel_out, K.mass, {n, n, n});
     std::string branch_path = a.kernel_out;
@@ -147,6 +151,7 @@ void run(const RecipeArgs& a) {
     inputs["grid"] = a.grid;
     inputs["v"] = v;
     inputs["phi"] = phi;
+    inputs["below_monomer"] = a.below_monomer;
     const nlohmann::json j = {
         {"program", program_info()},
         {"inputs", inputs},
@@ -156,6 +161,8 @@ void run(const RecipeArgs& a) {
         {"layout", "K[i, j, k] = mass [g] in bin k from one collision of m_i with m_j; sum_k K[i,j,k] = m_i + m_j"},
         {"bin_centres", centres},
         {"pairs_outside_domain", outside},
+        {"below_monomer_bins", K.below_monomer_bins},
+        {"monomer_mass", recipe.scales().m0},
         {"slope_conventions",
          "the recipe's q is the slope of F(m) = f(m) m^2 = dM/dln m ~ m^q; the number density per unit mass "
          "is f(m) ~ m^(q-2) (DustPy's gamma = q - 2)"}};
@@ -165,6 +172,9 @@ void run(const RecipeArgs& a) {
       std::printf("kernel %zu x %zu x %zu written to %s (branches: %s; 0 hit-and-stick, 1 local, 2 global)\n", n, n, n,
                   a.kernel_out.c_str(), branch_path.c_str());
       std::printf("K[i,j,k] = mass [g] in bin k per collision of m_i with m_j; %zu pairs outside the tables\n", outside);
+      if (K.below_monomer_bins > 0)
+        std::printf("%zu bins below one monomer mass (%.4g g) collided as monomers (their pairs count as outside)\n",
+                    K.below_monomer_bins, recipe.scales().m0);
       std::printf("slopes: F(m) = f(m) m^2 ~ m^q (the seed's q); number density f(m) ~ m^(q-2)\n");
     }
     return;
@@ -240,6 +250,8 @@ void register_recipe(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "seed of --sample (default 1)")->transform(seed_value());
   cmd->add_option("--kernel", args->kernel_out, "write the kernel K[i,j,k] to this .npy file");
   cmd->add_option("--grid", args->grid, "kernel mass grid MIN:MAX:N, log-spaced bin centres [g]");
+  cmd->add_option("--below-monomer", args->below_monomer,
+                  "--kernel: bins below one monomer mass: error (default) or monomer (collide as one monomer)");
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] { run(*args); });
 }

@@ -480,7 +480,7 @@ std::vector<double> log_grid_edges(const std::vector<double>& c) {
 }
 
 Kernel kernel(const Recipe& r, const std::vector<double>& centres, const std::vector<double>& phi,
-              const std::vector<double>& v) {
+              const std::vector<double>& v, BelowMonomer below) {
   const std::size_t n = centres.size();
   const std::vector<double> edges = log_grid_edges(centres);
   if (phi.size() != n && phi.size() != 1)
@@ -492,14 +492,35 @@ Kernel kernel(const Recipe& r, const std::vector<double>& centres, const std::ve
   K.mass.assign(n * n * n, 0.0);
   K.branch.assign(n * n, 0);
   K.in_domain.assign(n * n, 1);
+  const double m0 = r.scales().m0;
+  if (below == BelowMonomer::error)
+    for (std::size_t i = 0; i < n; ++i)
+      if (centres[i] < m0 * (1.0 - 1e-9))
+        throw Error(fmt::format("mass grid value {} = {} g is below one monomer mass ({} g for {}); let such bins "
+                                "collide as monomers with --below-monomer monomer (Python: below_monomer='monomer')",
+                                i, centres[i], m0, r.material().name));
+  // a bin below one monomer collides as one monomer (when asked); its pair keeps its own mass
+  std::vector<double> me(centres);
+  if (below == BelowMonomer::monomer)
+    for (double& x : me)
+      if (x < m0) {
+        x = m0;
+        ++K.below_monomer_bins;
+      }
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) {
-      const Collision c{centres[i], centres[j], phi.size() == 1 ? phi[0] : phi[i], phi.size() == 1 ? phi[0] : phi[j],
+      const Collision c{me[i], me[j], phi.size() == 1 ? phi[0] : phi[i], phi.size() == 1 ? phi[0] : phi[j],
                         v.size() == 1 ? v[0] : v[i * n + j]};
       const Outcome o = r.evaluate(c);
       K.branch[i * n + j] = static_cast<std::int8_t>(o.branch);
-      K.in_domain[i * n + j] = o.in_domain ? 1 : 0;
-      bin_masses(o.distribution, edges.data(), edges.size(), &K.mass[(i * n + j) * n]);
+      const bool raised = me[i] != centres[i] || me[j] != centres[j];
+      K.in_domain[i * n + j] = o.in_domain && !raised ? 1 : 0;
+      double* out = &K.mass[(i * n + j) * n];
+      bin_masses(o.distribution, edges.data(), edges.size(), out);
+      if (raised) {
+        const double scale = (centres[i] + centres[j]) / (me[i] + me[j]);
+        for (std::size_t k = 0; k < n; ++k) out[k] *= scale;
+      }
     }
   return K;
 }

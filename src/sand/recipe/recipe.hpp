@@ -182,8 +182,14 @@ struct Kernel {
   std::vector<double> mass;             // n x n x n [g]
   std::vector<std::int8_t> branch;      // n x n
   std::vector<std::uint8_t> in_domain;  // n x n
+  std::size_t below_monomer_bins = 0;   // bins with m_k < m0 (evaluated as monomers, see kernel())
 };
+/// What kernel() does with bin centres below one monomer mass m0 (DustPy's default grid starts
+/// at 1e-12 g, a quartz monomer is 2.4e-12 g): refuse them (error, the default), or evaluate
+/// such a partner as one monomer and scale the outcome to the pair's own mass (monomer; the
+/// pair's in_domain is then false).
+enum class BelowMonomer { error, monomer };
 [[nodiscard]] Kernel kernel(const Recipe& r, const std::vector<double>& centres, const std::vector<double>& phi,
-                            const std::vector<double>& v);
+                            const std::vector<double>& v, BelowMonomer below = BelowMonomer::error);
 
 }  // namespace sand::recipe
