@@ -271,10 +271,13 @@ class RecipeModel:
     the bins within this many decades below m_i + m_j, its (small) tail below that goes to a
     q = 1 power law (flat dM/dm, the Gaussian's shape far below its mean)."""
 
-    def __init__(self, recipe, window_decades=2.0):
+    def __init__(self, recipe, window_decades=2.0, force_q=None):
         self.recipe = recipe
         self.m0 = recipe.m0
         self.window_decades = float(window_decades)
+        # force_q: one slope for every pair instead of the recipe's (what DustPy's own arrays
+        # could hold; used to measure what the per-pair slope changes)
+        self.force_q = None if force_q is None else float(force_q)
 
     def build(self, m, fill, v, mask_cells=None):
         """Mapping for grid m (Nm,), fill (Nr, Nm), relative velocity v (Nr, Nm, Nm) [cm/s]."""
@@ -297,7 +300,7 @@ class RecipeModel:
         edges = log_grid_edges(m)
         m0 = self.m0
         k_lo = int(_np.clip(_np.searchsorted(edges, m0, side="right") - 1, 0, nm - 1))
-        qn = q_nodes([1.0])
+        qn = q_nodes([1.0] if self.force_q is None else [1.0, self.force_q])
         jj, ii = _pairs(nm)
         P = jj.size
         me = _np.maximum(m, m0)  # bins below one monomer collide as monomers
@@ -330,7 +333,7 @@ class RecipeModel:
         f_pl = _np.clip(f_pl, 0.0, 1.0)
         hi = _np.where(glob, _np.maximum(m0, 0.25 * M),
                        _np.clip(_np.minimum(ej, 0.25 * M), m0, _np.maximum(m0, 0.25 * M)))
-        a, t = _power_law_slot(qn, out["q"])
+        a, t = _power_law_slot(qn, out["q"] if self.force_q is None else _np.full_like(M, self.force_q))
         pl_w[..., 0] = f_pl
         pl_a[..., 0] = a
         pl_t[..., 0] = t

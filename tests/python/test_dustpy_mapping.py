@@ -341,3 +341,15 @@ def test_mass_ratio_selects_local_erosion_or_global_fragmentation(recipe):
     M = m[i] + m[j_glo]
     big = np.where(m > M / 4, F_glo, 0.0)
     assert abs(np.log10((big * m).sum() / big.sum() / (out["M_G"][0] * M))) < 0.1
+
+
+def test_force_q_gives_one_slope_for_every_pair(recipe):
+    m = dustpy_grid(per_decade=3)
+    nm = m.size
+    v = np.full((3, nm, nm), 500.0)
+    mp = sd.RecipeModel(recipe, force_q=1 / 6).build(m, 0.15, v)
+    frag = mp.p_frag[1] > 0
+    assert frag.sum() > 10
+    q = (1 - mp.pl_t[1, frag, 0]) * mp.q[mp.pl_a[1, frag, 0]] + mp.pl_t[1, frag, 0] * mp.q[mp.pl_a[1, frag, 0] + 1]
+    np.testing.assert_allclose(q, 1 / 6, atol=1e-14)
+    assert mp.mass_balance(1).max() < 1e-12
