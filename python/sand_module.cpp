@@ -333,8 +333,9 @@ py::dict sweep_py(const std::string& study_path, const std::string& out, int job
 py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& model, int bins_per_decade, int min_bins,
                     double split, const std::string& b_weights, const std::string& misses, const std::string& slope_fit,
                     bool allow_mixed_versions, const std::string& hdf5, int bootstrap, double interval_level,
-                    std::uint64_t bootstrap_seed, bool phi_with_misses) {
+                    std::uint64_t bootstrap_seed, bool phi_with_misses, double q_min_M_r) {
   if (inputs.empty()) throw py::value_error("results: give at least one results file");
+  if (!(q_min_M_r >= 0 && q_min_M_r <= 1e6)) throw py::value_error(fmt::format("q_min_M_r must be in [0, 1e6], got {}", q_min_M_r));
   if (bins_per_decade < 1 || bins_per_decade > 100)
     throw py::value_error(fmt::format("bins_per_decade must be in [1, 100], got {}", bins_per_decade));
   if (min_bins < 2 || min_bins > 1000) throw py::value_error(fmt::format("min_bins must be in [2, 1000], got {}", min_bins));
@@ -342,6 +343,7 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   sand::study::FitOptions o;
   o.bins_per_decade = bins_per_decade;
   o.min_bins = min_bins;
+  o.q_min_M_r = q_min_M_r;
   o.split = split;
   o.misses = sand::study::parse_misses(misses, "misses");
   o.model = model;
@@ -529,7 +531,7 @@ naming the first invalid input.)");
   m.def("analyse", &analyse_py, py::arg("results"), py::arg("model"), py::arg("bins_per_decade"), py::arg("min_bins"),
         py::arg("split"), py::arg("b_weights"), py::arg("misses"), py::arg("slope_fit"),
         py::arg("allow_mixed_versions"), py::arg("hdf5"), py::arg("bootstrap"), py::arg("interval"),
-        py::arg("bootstrap_seed"), py::arg("phi_with_misses"));
+        py::arg("bootstrap_seed"), py::arg("phi_with_misses"), py::arg("q_min_M_r"));
   m.def("have_hdf5", &sand::study::have_hdf5, "whether this build writes HDF5 (analyse(..., hdf5=FILE))");
 
   auto recipe = m.def_submodule("recipe", "the collision recipe (also importable as sand.recipe)");

@@ -278,22 +278,25 @@ _POINT_ARRAYS = ("F_m_over_m0", "F", "b_values")
 
 
 def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_weights="midpoint",
-            exclude_misses=False, slope_fit="likelihood", allow_mixed_versions=False, hdf5=None,
+            exclude_misses=False, slope_fit="bins", allow_mixed_versions=False, hdf5=None,
             bootstrap=200, interval=0.68, bootstrap_seed=2009, misses="include",
-            phi_with_misses=False):
+            phi_with_misses=False, q_min_M_r=0.013):
     """Impact-parameter averages, F(m), the seed's fits (`sand analyse RESULTS.jsonl --json`).
 
     results          a results file (JSON lines) or a list of them (merged without duplicates)
     model            analyse only the records of this contact model (needed when the results
                      hold several; analyse refuses mixed models otherwise)
     bins_per_decade  logarithmic mass bins per decade for F(m)
-    min_bins         occupied small-fragment bins needed to fit q (else q = 0)
+    q_min_M_r        q is fitted where M_r >= this (default 0.013: the seed's tables print q = 0
+                     wherever M_r <= 0.0114), else q = 0; 0 gates by min_bins instead
+    min_bins         with q_min_M_r = 0: occupied small-fragment bins needed to fit q
     split            power-law component: fragments up to this fraction of the total mass
     b_weights        'midpoint' (rings between samples) or 'trapezoid'
     misses           collisions that missed: 'include' (two unchanged aggregates, default),
                      'exclude' (dropped, weights renormalised) or 'exclude-local' (mass ratio < 0.1)
     exclude_misses   the same as misses='exclude'
-    slope_fit        'likelihood' (counts per monomer count, default) or 'bins'
+    slope_fit        'bins' (least squares of ln F over the occupied log bins, default) or
+                     'likelihood' (counts per monomer count)
     allow_mixed_versions  accept records written by different program versions
     hdf5             also write the analysis to this HDF5 file (`sand analyse --hdf5 FILE`:
                      points, per-b points, F(m), recipe tables; units and provenance as
@@ -318,7 +321,8 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
                       quantity(split, "dimensionless", "split"), b_weights, "exclude" if exclude_misses else misses, slope_fit,
                       bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5),
                       _count(bootstrap, "bootstrap", 0), quantity(interval, "dimensionless", "interval"),
-                      _count(bootstrap_seed, "bootstrap_seed", 0), bool(phi_with_misses))
+                      _count(bootstrap_seed, "bootstrap_seed", 0), bool(phi_with_misses),
+                      quantity(q_min_M_r, "dimensionless", "q_min_M_r"))
     for key, table in (("points", "table"), ("per_b", "table_per_b")):
         for p in j[key]:
             for k in _POINT_ARRAYS:

@@ -24,7 +24,8 @@ assert l["collisions"] == 144 and len(l["points"]) == 24, (l["collisions"], len(
 assert all(p["orientations_min"] == 6 for p in l["points"])
 assert g["model"] == l["model"] == "first-contact-every", (g["model"], l["model"])
 PY
-SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "$RES/seed-global-n1000.jsonl" "$RES/seed-local-n1000.jsonl" > /dev/null
+ANALYSE_OPTIONS=$(cat "$SHIPPED/analyse-options" 2>/dev/null || true) \
+  SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "$RES/seed-global-n1000.jsonl" "$RES/seed-local-n1000.jsonl" > /dev/null
 n=0
 while IFS= read -r f; do
   rel=${f#"$SHIPPED"/}

@@ -126,16 +126,21 @@ TEST(Fit, SlopeOfWholeMonomerFragmentsIsUnbiased) {
   for (const double q : {-0.3, -0.8, -1.5}) {
     for (const std::size_t n : {200u, 2000u}) {
       const Collision c = integer_power_law(q, n, 20000, 17 + n);
-      const Fit ml = fit_weighted({&c}, {1.0}, FitOptions{});
+      FitOptions likelihood;
+      likelihood.slope_fit = SlopeFit::likelihood;
+      const Fit ml = fit_weighted({&c}, {1.0}, likelihood);
       ASSERT_TRUE(ml.q_fitted);
       EXPECT_NEAR(ml.q, q, 0.05) << "likelihood, q = " << q << ", N = " << n;
       // The binned least squares, with the integer-aware widths, is close where every bin is
       // well filled; for steep slopes its sparse high-mass bins (logs of a few counts, empty
-      // ones skipped) pull it up, which is why the likelihood is the default.
+      // ones skipped) pull it up. It is the default all the same, as the seed's convention
+      // (docs/reproduction.md, "q"): the seed fits the binned distribution, with this bias.
       FitOptions bins;
       bins.slope_fit = SlopeFit::bins;
       const Fit b = fit_weighted({&c}, {1.0}, bins);
-      if (q > -0.5) EXPECT_NEAR(b.q, q, 0.1) << "bins, q = " << q << ", N = " << n;
+      if (q > -0.5) {
+        EXPECT_NEAR(b.q, q, 0.1) << "bins, q = " << q << ", N = " << n;
+      }
     }
   }
 }
@@ -150,18 +155,50 @@ TEST(Fit, SlopeLikelihoodOnExactCounts) {
   EXPECT_TRUE(std::isnan(slope_likelihood({0.0, 5.0, 0.0, 0.0})));  // one distinct mass
 }
 
-TEST(Fit, TooFewSmallFragmentsGiveQZeroAsTheSeed) {
+TEST(Fit, QIsZeroWhereTheSmallComponentIsTooWeakAsTheSeed) {
+  // Weak erosion: 2 monomers off 200 (M_r = 2/198 = 0.0101 < 0.013, where the seed prints 0).
+  Collision weak = synthetic(200);
+  weak.fragments = {{1, 1, 2}, {198, 0.2, 1}};
+  const Fit w = fit_weighted({&weak}, {1.0}, FitOptions{});
+  EXPECT_FALSE(w.q_fitted);
+  EXPECT_EQ(w.q, 0.0);
+  EXPECT_NEAR(w.M_r, 2.0 / 198.0, 1e-14);
+  // Stronger erosion in two bins (monomers and a dimer, M_r = 5/195): the seed fits a slope
+  // (mass 3 in the monomer bin, 2 in the dimer's: F falls with m, q < 0). The older gate (three
+  // occupied bins, q_min_M_r = 0) called it 0.
   Collision c = synthetic(200);
-  c.fragments = {{1, 1, 3}, {2, 0.8, 1}, {195, 0.2, 1}};  // monomers and a dimer: two bins
+  c.fragments = {{1, 1, 3}, {2, 0.8, 1}, {195, 0.2, 1}};
   const Fit f = fit_weighted({&c}, {1.0}, FitOptions{});
-  EXPECT_FALSE(f.q_fitted);
-  EXPECT_EQ(f.q, 0.0);
+  EXPECT_TRUE(f.q_fitted);
+  EXPECT_LT(f.q, 0.0);
   EXPECT_EQ(f.q_bins, 2);
   EXPECT_NEAR(f.M_r, 5.0 / 195.0, 1e-14);
   EXPECT_NEAR(f.M_G, 195.0 / 200.0, 1e-14);
   EXPECT_NEAR(f.sigma_G, 0.0, 1e-14);
   // local branch: (total - largest) / projectile mass (100 monomers)
   EXPECT_NEAR(f.ejected_mass, 5.0 / 100.0, 1e-14);
+  FitOptions old;
+  old.q_min_M_r = 0;
+  const Fit g = fit_weighted({&c}, {1.0}, old);
+  EXPECT_FALSE(g.q_fitted);
+  EXPECT_EQ(g.q, 0.0);
+}
+
+// A head-on collision that shatters into monomers, dimers and trimers (issue 22: 271 / 55 / 5
+// of 400 at 14.6 N E_br) gets a fitted, falling slope, not the q = 0 of "too few bins". One
+// trimer, the largest fragment, stands in for the Gaussian component.
+TEST(Fit, ShatteredIntoTheSmallestPiecesGetsASteepSlope) {
+  Collision c = synthetic(400);
+  c.fragments = {{1, 1, 271}, {2, 0.8, 55}, {3, 0.7, 1}, {3, 0.7, 4}};
+  const Fit f = fit_weighted({&c}, {1.0}, FitOptions{});
+  EXPECT_TRUE(f.q_fitted);
+  EXPECT_LT(f.q, -0.5);
+  // The counts per monomer count fall faster than the binned F: the likelihood is steeper.
+  FitOptions likelihood;
+  likelihood.slope_fit = SlopeFit::likelihood;
+  const Fit l = fit_weighted({&c}, {1.0}, likelihood);
+  EXPECT_TRUE(l.q_fitted);
+  EXPECT_LT(l.q, f.q);
 }
 
 TEST(Fit, ShatteredCollisionsKeepTheLargestAsGaussian) {

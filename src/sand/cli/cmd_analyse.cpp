@@ -22,6 +22,7 @@
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
 #include "sand/study/analysis.hpp"
+#include "sand/study/comparison.hpp"
 #include "sand/study/hdf5_out.hpp"
 #include "sand/study/results.hpp"
 
@@ -42,7 +43,8 @@ struct AnalyseArgs {
   bool phi_with_misses = false;
   std::string model;               // "" = the results must hold one contact model
   bool allow_mixed_versions = false;
-  std::string slope_fit = "likelihood";
+  std::string slope_fit = "bins";
+  double q_min_M_r = 0.013;
   double split = 0.25;
   std::string hdf5;                // also write the analysis as HDF5 here
   int bootstrap = 200;             // replicates per point for the intervals (0 = none)
@@ -117,6 +119,7 @@ void run(const AnalyseArgs& a) {
   study::FitOptions o;
   o.bins_per_decade = a.bins_per_decade;
   o.min_bins = a.min_bins;
+  o.q_min_M_r = a.q_min_M_r;
   o.split = a.split;
   o.misses = study::parse_misses(a.misses);
   if (a.exclude_misses) o.misses = study::FitOptions::Misses::exclude;
@@ -154,6 +157,23 @@ void run(const AnalyseArgs& a) {
       nlohmann::json cells;
       comparison = study::compare_tables(a.out_dir + "/tables", ref, cells);
       j["comparison"] = cells;
+      // The statistic that can tell agreement from noise first (study/comparison.hpp).
+      nlohmann::json fair_cells;
+      const auto fair = study::fair_comparison(a.out_dir + "/tables", ref, fair_cells);
+      nlohmann::json fair_json = {{"cells", fair_cells}, {"summaries", nlohmann::json::array()}};
+      for (const auto& f : fair)
+        fair_json["summaries"].push_back({{"table", f.table}, {"range", f.range}, {"cells", f.cells}, {"trivial", f.trivial},
+                                          {"without_sand", f.without_sand}, {"chi2_per_cell", f.chi2_per_cell},
+                                          {"share_within_2", f.share_within_2}, {"bias", f.bias}, {"bias_se", f.bias_se},
+                                          {"rms", f.rms}, {"s_seed", f.s_seed}, {"s_sand_median", f.s_sand_median},
+                                          {"in_log10", f.in_log}});
+      j["comparison_fair"] = fair_json;
+      if (!fair.empty())
+        comparison = "\n## z = (sand - seed) / sqrt(s_sand^2 + s_seed^2), per table and energy range\n\n"
+                     "s_sand: half the 68 % bootstrap interval, at least sand's roughness along energy; s_seed: the "
+                     "seed table's roughness along energy; M_r and the ejected mass in log10 (floors 1e-3 and 0.1); "
+                     "cells where both are 0 by convention left out (docs/reproduction.md).\n\n" +
+                     study::fair_comparison_markdown(fair) + comparison;
       write_file(a.out_dir + "/comparison.md",
                  "# sand tables vs the seed's, cell by cell\n\nreference: " + ref + "\n" + comparison);
     }
@@ -209,14 +229,17 @@ void register_analyse(CLI::App& app) {
   cmd->add_option("--compare", a->compare, "compare the written tables cell by cell with the tables in this directory (e.g. data/recipe)");
   cmd->add_flag("--plots", a->plots, "make the plots (matplotlib, /usr/bin/python3 scripts/plot_study.py) in DIR/plots");
   cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->transform(integer_in(1, 100));
-  cmd->add_option("--min-bins", a->min_bins, "occupied small-fragment bins needed to fit q (else q = 0)")->transform(integer_in(2, 1000));
+  cmd->add_option("--min-bins", a->min_bins, "with --q-min-mr 0: occupied small-fragment bins needed to fit q (else q = 0)")->transform(integer_in(2, 1000));
+  cmd->add_option("--q-min-mr", a->q_min_M_r,
+                  "q is fitted where M_r >= this (default 0.013, the seed's tables), else q = 0; 0: gate by --min-bins")
+      ->check(real_in(0.0, 1e6));
   cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(real_in(0.0, 1.0));
   cmd->add_option("--b-weights", a->b_scheme, "impact-parameter weights: midpoint (rings between samples) or trapezoid");
   cmd->add_option("--model", a->model, "analyse only the records of this contact model (needed when the results hold several)");
   cmd->add_flag("--allow-mixed-versions", a->allow_mixed_versions,
                 "accept records written by different program versions (refused by default)");
   cmd->add_option("--slope-fit", a->slope_fit,
-                  "how q is fitted: likelihood (counts per monomer count, default) or bins (least squares of ln F)");
+                  "how q is fitted: bins (least squares of ln F over the occupied log bins, default) or likelihood (counts per monomer count)");
   cmd->add_option("--bootstrap", a->bootstrap,
                   "bootstrap replicates per point for the intervals (orientations redrawn at each b; 0 = none)")
       ->transform(integer_in(0, 100000));

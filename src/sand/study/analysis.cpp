@@ -241,7 +241,9 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
   int n_pts = 0;
   for (std::size_t k = 0; k < K; ++k) n_pts += fs[k] > 0;
   f.q_bins = n_pts;
-  if (n_pts >= std::max(2, o.min_bins)) {
+  const double M_r = m_g > 0 ? m_s / m_g : 0.0;
+  const bool strong_enough = o.q_min_M_r > 0 ? M_r >= o.q_min_M_r && n_pts >= 2 : n_pts >= std::max(2, o.min_bins);
+  if (strong_enough) {
     if (o.slope_fit == SlopeFit::likelihood && integer_masses) {
       // The power law spans every mass the small component can hold, 1 .. split x N.
       const auto m_split = static_cast<std::size_t>(std::floor(o.split * n_max));
@@ -264,7 +266,7 @@ Fit fit_weighted(const std::vector<const Collision*>& cs, const std::vector<doub
       }
     }
   }
-  f.M_r = m_g > 0 ? m_s / m_g : 0.0;
+  f.M_r = M_r;
   f.M_G = m_g > 0 ? m_g1 / m_g : 0.0;
   double var = 0;
   for (const auto& [mu, mass] : g) var += mass * (mu - f.M_G) * (mu - f.M_G);
@@ -588,6 +590,7 @@ nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::
                         {"study", study},
                         {"bins_per_decade", o.bins_per_decade},
                         {"min_bins", o.min_bins},
+                        {"q_min_M_r", o.q_min_M_r},
                         {"split", o.split},
                         {"b_weights", o.b_scheme == BWeights::midpoint ? "midpoint" : "trapezoid"},
                         {"misses", misses_name(o.misses)},
@@ -629,11 +632,13 @@ nlohmann::json table_provenance(const nlohmann::json& j) {
           {"results", joined(in.value("results", nlohmann::json::array()), true)},
           {"collisions", std::to_string(j.value("collisions", 0))},
           {"seeds", "per collision in the results (task.seed, from the study's seed)"},
-          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses: {}, phi_ratio {}",
+          {"fit", fmt::format("split {}, {} bins per decade, min_bins {}, slope {}, b weights {}, misses: {}, phi_ratio {}{}",
                               in.value("split", 0.25), in.value("bins_per_decade", 5), in.value("min_bins", 3),
                               in.value("slope_fit", std::string()), in.value("b_weights", std::string()),
                               in.value("misses", std::string("include")),
-                              in.value("phi_of_hits_only", true) ? "over the hits" : "with the misses")},
+                              in.value("phi_of_hits_only", true) ? "over the hits" : "with the misses",
+                              in.value("q_min_M_r", 0.0) > 0 ? fmt::format(", q fitted where M_r >= {}", in.value("q_min_M_r", 0.0))
+                                                              : std::string())},
           {"interval_level", in.value("interval_level", 0.68)},
           {"bootstrap", fmt::format("{} replicates, seed {}", in.value("bootstrap", 0),
                                     in.value("bootstrap_seed", std::uint64_t{0}))}};

@@ -18,8 +18,8 @@
 /// Fits (seed section "Distribution of fragment masses"): fragments of at most a quarter of the
 /// total mass form the power-law component (the seed: "the power-law component extends from a
 /// monomer mass to a quarter of the total mass"), the rest the Gaussian component.
-///   q: least-squares slope of ln F vs ln m over the non-empty bins of the power-law component;
-///      q = 0 (and q_fitted = false) when fewer than min_bins bins are occupied, as the seed does;
+///   q: least-squares slope of ln F vs ln m over the non-empty bins of the power-law component
+///      (or the likelihood fit); q = 0 (and q_fitted = false) where M_r < q_min_M_r, as the seed does;
 ///   M_r = (mass in the power-law component) / (mass in the Gaussian component);
 ///   M_G = mass-weighted mean fragment mass of the Gaussian component / total mass (seed eq.
 ///         mean-gaussian), sigma_G = mass-weighted standard deviation / total mass;
@@ -93,8 +93,17 @@ enum class SlopeFit {
 
 struct FitOptions {
   int bins_per_decade = 5;
-  int min_bins = 3;          // occupied power-law bins needed to fit q
-  SlopeFit slope_fit = SlopeFit::likelihood;
+  int min_bins = 3;          // occupied power-law bins needed to fit q (when q_min_M_r is 0)
+  /// q is fitted where the small component is strong enough, M_r >= q_min_M_r (and its
+  /// fragments fill at least two bins), and q = 0 below: the seed prints q = 0 in every cell with
+  /// M_r <= 0.0114 and a fitted q in every cell with M_r >= 0.0147 ("for very weak erosion, the
+  /// slope of the power-law cannot be determined and a value of q = 0 is assumed"); 0.013 is
+  /// their geometric middle. 0: the older gate, min_bins occupied bins (docs/reproduction.md).
+  double q_min_M_r = 0.013;
+  /// Least squares of ln F over the occupied log bins (default): the seed fits "a power-law to
+  /// the first part of the distribution" and subtracts it from the distribution, a fit to the
+  /// binned F(m) of its figures. likelihood: counts per monomer count (docs/study.md).
+  SlopeFit slope_fit = SlopeFit::bins;
   double split = 0.25;       // power-law component: m <= split x total mass
   BWeights b_scheme = BWeights::midpoint;
   /// Misses (classification "miss": the aggregates never touch, or a small projectile passes
