@@ -18,7 +18,10 @@ docs/recipe.md), and writes into OUT_DIR:
                          steps, the seed's distribution reconstructed from its tables (q, M_r, M_G,
                          sigma_G) at that energy and phi_ini column as a line;
   remnant.png            the largest fragment / total mass vs E/(N E_br) per column (the seed's
-                         Fig. remnant has no table: ours only), global and local branches.
+                         Fig. remnant has no table: ours only), global and local branches;
+  zscores.png            the fair comparison's z = (sand - seed) / sqrt(s_sand^2 + s_seed^2) of
+                         every non-trivial cell (analysis.json "comparison_fair", written with
+                         --compare), one panel per table over energy and phi_ini, |z| = 2 marked.
 
 The seed's reconstruction (its section "Distribution of fragment masses", eq. fit-function, and
 docs/recipe.md, which this follows exactly): with x = m/M_tot and x0 = m0/M_tot,
@@ -492,6 +495,48 @@ def remnant_figure(path, gpts, lpts, seed):
 
 # --------------------------------------------------------------------------------------------
 
+def zscore_figure(path, data):
+    """One panel per table: z of each cell against its energy, a colour per phi_ini column."""
+    fair = data.get("comparison_fair") or {}
+    cells = [c for c in fair.get("cells", []) if isinstance(c, dict) and c.get("z") is not None]
+    if not cells:
+        return 0
+    tables = sorted({c["table"] for c in cells}, key=lambda t: (not t.startswith("global"), t))
+    ncols = 4
+    nrows = (len(tables) + ncols - 1) // ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
+    for ax in axes.flat[len(tables):]:
+        ax.set_visible(False)
+    summaries = {(s["table"], s["range"]): s for s in fair.get("summaries", [])}
+    for ax, t in zip(axes.flat, tables):
+        cs = [c for c in cells if c["table"] == t]
+        phis = sorted({c["phi_ini"] for c in cs})
+        colours = column_colours(phis)
+        for phi in phis:
+            pts = sorted((c["energy"], max(-8.0, min(8.0, c["z"]))) for c in cs if c["phi_ini"] == phi)
+            ax.plot([e for e, _ in pts], [z for _, z in pts], "o-", color=colour_of(colours, phi), ms=4, lw=0.8,
+                    label=f"{phi:g}")
+        ax.axhspan(-2, 2, color="0.9", zorder=0)
+        ax.axhline(0, color="0.5", lw=0.6)
+        ax.set_xscale("log")
+        ax.set_ylim(-8.5, 8.5)
+        s = summaries.get((t, "all"), {})
+        share = s.get("share_within_2")
+        bias = s.get("bias")
+        ax.set_title(f"{t}: |z|<2 in {100 * share:.0f} %, bias {bias:+.3g}" if share is not None and bias is not None
+                     else t, fontsize=9)
+        axis = {"local_ejected_mass": "E / (N_mu E_br)", "global_phi_ratio": "E / (N E_roll)",
+                "local_phi_ratio": "E / (N E_roll)"}.get(t, "E / (N E_br)")
+        ax.set_xlabel(axis)
+        ax.set_ylabel("z (clipped at +-8)")
+        ax.legend(fontsize=7, title="phi_ini", title_fontsize=7)
+    fig.suptitle("sand vs Paszun & Dominik 2009: z per cell (grey band |z| < 2)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return len(cells)
+
+
 def run(a):
     ap_path = a.analysis
     if os.path.isdir(ap_path):
@@ -548,6 +593,9 @@ def run(a):
     f = os.path.join(a.outdir, "remnant.png")
     n = remnant_figure(f, gpts, lpts, seed)
     lines.append(f"{f}: {n} of our points, 0 seed cells (the seed has no table)")
+    f = os.path.join(a.outdir, "zscores.png")
+    n = zscore_figure(f, data)
+    lines.append(f"{f}: {n} cells" if n else f"{f}: not written (no comparison_fair in the analysis: run analyse with --compare)")
     for ln in lines:
         print(ln)
 
