@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """DustPy on sand's recipe beside DustPy's own vFrag = 1 m/s, at three radii, to 1e5 yr.
 
-    PYTHONPATH=build/python /work/venv-dustpy/bin/python examples/dustpy/run.py [OUT]
+    PYTHONPATH=build/python /work/venv-dustpy/bin/python examples/dustpy/run.py [OUT] [--quick]
 
 (any interpreter that imports dustpy and sand; OUT defaults to docs/dustpy). Three runs of the
 same disk (DustPy's standard MMSN-like disk, alpha = 1e-3, quartz monomers rhoMonomer = 2.65
@@ -86,7 +86,12 @@ def describe(m, S):
             "frac_below_1e-9g": float(S[m <= 1e-9].sum() / tot)}
 
 
-def main(out):
+def main(out, quick=False):
+    """Run the three models and write the pictures and numbers into out; quick: only to 1e3 yr
+    (the test's smoke run, seconds)."""
+    global TIMES
+    if quick:
+        TIMES = TIMES[:2]
     os.makedirs(out, exist_ok=True)
     results = []
     print("DustPy vFrag = 1 m/s (DustPy's own model)", flush=True)
@@ -177,4 +182,5 @@ def plot(out, results, m, r_au):
 
 if __name__ == "__main__":
     here = os.path.dirname(os.path.abspath(__file__))
-    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "..", "docs", "dustpy"))
+    args = [a for a in sys.argv[1:] if a != "--quick"]
+    main(args[0] if args else os.path.join(here, "..", "..", "docs", "dustpy"), quick="--quick" in sys.argv)

@@ -101,3 +101,24 @@ def test_attach_refuses_dustpys_default_monomer_density():
     s = small_disk(rho=1.67, Nr=4)
     with pytest.raises(ValueError, match="rhoMonomer = 2.65"):
         sd.attach(s)
+
+
+def test_example_runs(tmp_path):
+    """examples/dustpy/run.py --quick (to 1e3 yr): the pictures and numbers are written, and the
+    recipe runs keep the dust mass of every annulus."""
+    import json
+    import os
+    import subprocess
+    import sys
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "dustpy", "run.py")
+    r = subprocess.run([sys.executable, script, str(tmp_path), "--quick"], capture_output=True, text=True,
+                       env={**os.environ, "MPLBACKEND": "Agg"}, timeout=240)
+    assert r.returncode == 0, r.stderr[-2000:]
+    for f in ("sizes.png", "summary.png", "summary.json", "sizes.npz"):
+        assert (tmp_path / f).stat().st_size > 0, f
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert [run["label"] for run in s["runs"]][1:] == ["recipe, fluffy phi = 0.12", "recipe, compact phi = 0.25"]
+    for run in s["runs"][1:]:
+        assert max(abs(x) for x in run["mass_change"]) < 1e-10
+        assert run["per_pair_mass_balance_max"] < 1e-12
