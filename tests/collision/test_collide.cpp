@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/structure.hpp"
 #include "sand/collision/collision.hpp"
 #include "sand/collision/fragments.hpp"
@@ -155,9 +156,19 @@ TEST(Collide, WritesTrajectoryFramesOvitoCanRead) {
   std::string line;
   while (std::getline(in, line)) {
     ASSERT_EQ(std::stoul(line), 20u);  // atom count line
+    std::string frame = line + '\n';
     std::getline(in, line);
     EXPECT_NE(line.find("Properties=species:S:1:pos:R:3:radius:R:1"), std::string::npos);
-    for (int i = 0; i < 20; ++i) std::getline(in, line);
+    frame += line + '\n';
+    for (int i = 0; i < 20; ++i) {
+      std::getline(in, line);
+      frame += line + '\n';
+    }
+    // Each frame is a file sand's own reader takes (units=cm, docs/file-format.md), so frames
+    // can be rendered; it refused the units=cgs that collide once wrote.
+    const auto agg = sand::aggregate::parse_xyz(frame, "frame");
+    EXPECT_EQ(agg.size(), 20u);
+    EXPECT_NEAR(agg.monomer_radius, s.material.radius, 1e-12 * s.material.radius);
     ++frames;
   }
   EXPECT_GE(frames, 2u);

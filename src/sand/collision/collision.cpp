@@ -66,7 +66,7 @@ nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y,
 void write_frame(std::ofstream& out, const physics::System& sys, std::span<const int> labels, std::size_t n1) {
   const auto x = sys.positions();
   out << x.size() << '\n'
-      << "Time=" << sys.time() << " units=cgs Properties=species:S:1:pos:R:3:radius:R:1:origin:I:1:fragment:I:1\n";
+      << "Time=" << sys.time() << " units=cm Properties=species:S:1:pos:R:3:radius:R:1:origin:I:1:fragment:I:1\n";
   const double r = sys.material().radius;
   for (std::size_t i = 0; i < x.size(); ++i) {
     out << "Si " << x[i].x << ' ' << x[i].y << ' ' << x[i].z << ' ' << r << ' ' << (i < n1 ? 0 : 1) << ' '
