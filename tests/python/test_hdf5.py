@@ -105,6 +105,22 @@ def read_frames(path):
     return frames
 
 
+def test_analyse_hdf5_into_the_new_output_folder(tmp_path):
+    # `-o out --hdf5 out/x.h5`: out/ is made before the file; a missing folder is named.
+    need_cli()
+    res = tmp_path / "t.jsonl"
+    sand.sweep(os.path.join(SOURCE, "data", "studies", "tiny.toml"), res, jobs=1, fake=0.0)
+    out = tmp_path / "out"
+    r = subprocess.run([SAND, "analyse", str(res), "-o", str(out), "--hdf5", str(out / "x.h5")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out / "x.h5", "r") as f:
+        assert f.attrs["format"] == "sand-analysis 1"
+    r = subprocess.run([SAND, "analyse", str(res), "--hdf5", str(tmp_path / "nowhere" / "x.h5")],
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "folder" in r.stderr and "does not exist" in r.stderr
+
+
 def test_collide_frames_hdf5(tmp_path):
     need_cli()
     d = tmp_path / "c"

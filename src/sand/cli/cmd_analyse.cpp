@@ -144,12 +144,18 @@ void run(const AnalyseArgs& a) {
 
   nlohmann::json j = study::analysis_json(an, o, a.inputs, study_name, program_info());
 
-  if (!a.hdf5.empty()) study::write_analysis_hdf5(a.hdf5, j, an);
+  // -o DIR first: `--hdf5 DIR/x.h5` is the usual way to put the file beside the tables.
+  if (!a.out_dir.empty()) fs::create_directories(a.out_dir);
+  if (!a.hdf5.empty()) {
+    const fs::path parent = fs::path(a.hdf5).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent))
+      throw Error(fmt::format("--hdf5 '{}': folder '{}' does not exist", a.hdf5, parent.string()));
+    study::write_analysis_hdf5(a.hdf5, j, an);
+  }
 
   std::string comparison;
   std::string ref = a.compare;
   if (!a.out_dir.empty()) {
-    fs::create_directories(a.out_dir);
     const nlohmann::json prov = study::table_provenance(j);
     const auto tables = study::write_tables(an, a.out_dir + "/tables", prov);
     j["tables"] = tables;
