@@ -19,4 +19,10 @@ ODD="out 'quoted' \$HOME"
 for f in distro-baver remnant psig-baver slopes; do
   head -c 8 "$ODD/plots/$f.png" | od -An -c | grep -q "P   N   G" || { echo "FAIL: --plots into '$ODD': $f.png"; exit 1; }
 done
+# Through a pipe, the summary is flushed before the script runs: it comes first and whole.
+"$SAND" analyse f.jsonl -o piped > summary.txt 2> /dev/null
+"$SAND" analyse f.jsonl -o piped --plots 2> /dev/null | cat > piped.txt
+head -c "$(wc -c < summary.txt)" piped.txt | cmp -s - summary.txt ||
+  { echo "FAIL: --plots into a pipe: the summary does not come first and whole"; diff summary.txt piped.txt | head; exit 1; }
+grep -q "^wrote" piped.txt || { echo "FAIL: --plots printed no 'wrote' line"; exit 1; }
 echo "PASS"

@@ -204,6 +204,8 @@ void run(const AnalyseArgs& a) {
     // Run without a shell (posix_spawn with an argument vector), so that no character of a path
     // (a quote, a space, a $) can change the command.
     const std::vector<std::string> args = {"/usr/bin/python3", script, a.out_dir + "/analysis.json", a.out_dir + "/plots"};
+    // The summary above is in stdout's buffer (a pipe is not line-buffered): out before the script's lines.
+    std::fflush(stdout);
     std::vector<char*> argv;
     for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
     argv.push_back(nullptr);
