@@ -334,8 +334,13 @@ def table_cell(t, energy, phi):
     return float(t["values"][i, j[0]])
 
 
-def log_edges(c):
+def log_edges(c, per_decade=5):
+    """Bin edges around log-spaced centres; one centre gets the analysis's bin width
+    (bins_per_decade), e.g. hit-and-stick, all the mass in the largest bin."""
     c = np.asarray(c, dtype=float)
+    if len(c) == 1:
+        w = 10.0 ** (0.5 / per_decade)
+        return np.array([c[0] / w, c[0] * w])
     e = np.empty(len(c) + 1)
     e[1:-1] = np.sqrt(c[:-1] * c[1:])
     e[0] = c[0] ** 2 / e[1]
@@ -384,7 +389,7 @@ def find_n_total(data, analysis_path, wanted, override):
 DISTRO_ENERGIES = [5.72e-4, 1.29e-1, 9.15e-1, 1.46e1]  # seed Fig. distro-baver A, C, D, F
 
 
-def distro_figure(path, seed, pts, n_total):
+def distro_figure(path, seed, pts, n_total, per_decade=5):
     classes = sorted({(p["phi_axis"], p["class"]) for p in pts})
     gcols = {float(c) for k, t in seed.items() if k.startswith("global") for c in t["cols"]}
     colours = column_colours(gcols | {c[0] for c in classes if not any(same(c[0], g) for g in gcols)})
@@ -404,8 +409,8 @@ def distro_figure(path, seed, pts, n_total):
                 p = cand[0]
                 m = np.asarray(p.get("F_m_over_m0") or [], dtype=float)
                 F = np.asarray(p.get("F") or [], dtype=float)
-                if len(m) >= 2 and len(m) == len(F):
-                    e = log_edges(m) / N
+                if len(m) >= 1 and len(m) == len(F):
+                    e = log_edges(m, per_decade) / N
                     Fp = np.where(F > 0, F, 1e-12)
                     ax.stairs(Fp, e, color=c, lw=1.6, baseline=1e-12,
                               label="sand" + ("" if p.get("interval_complete") else " (interval incomplete)"))
@@ -586,7 +591,8 @@ def run(a):
                  f"{c['skipped']} not drawable, e.g. 0 on a log axis), {c['seed']} seed cells")
     f = os.path.join(a.outdir, "distro-baver.png")
     wanted = sorted({(p["class"], p["mass_ratio"]) for p in gpts})
-    n_ours, n_seed = distro_figure(f, seed, gpts, find_n_total(data, ap_path, wanted, a.n_total))
+    n_ours, n_seed = distro_figure(f, seed, gpts, find_n_total(data, ap_path, wanted, a.n_total),
+                                  (data.get("inputs") or {}).get("bins_per_decade", 5))
     n_classes = len({(p['phi_axis'], p['class']) for p in gpts})
     lines.append(f"{f}: {n_ours} of our distributions, {n_seed} seed reconstructions "
                  f"({n_classes} class(es) x {len(DISTRO_ENERGIES)} energies)")
