@@ -52,6 +52,24 @@ TEST(Cli, GenerateThenMeasureJson) {
   std::filesystem::remove(f);
 }
 
+TEST(Cli, MeasureTakesAGeneratorSpecAsCollideDoes) {
+  // The spec's aggregate is the file `generate` writes with the same method, n and seed.
+  const std::string f = tmp("sand_cli_pca_spec.xyz");
+  ASSERT_EQ(run("generate --method pca -n 50 --radius 0.6um --seed 3 -o " + f).status, 0);
+  const RunResult from_file = run("measure " + f + " --orientations 16 --json");
+  const RunResult from_spec = run("measure pca:n=50,seed=3 --orientations 16 --json");
+  ASSERT_EQ(from_file.status, 0) << from_file.out;
+  ASSERT_EQ(from_spec.status, 0) << from_spec.out;
+  const auto a = nlohmann::json::parse(from_file.out), b = nlohmann::json::parse(from_spec.out);
+  EXPECT_EQ(b["n"], 50);
+  for (const char* k : {"phi_sigma", "r_out", "r_g", "coordination"})
+    EXPECT_NEAR(a[k].get<double>(), b[k].get<double>(), 1e-9 * std::abs(a[k].get<double>())) << k;
+  const RunResult bad = run("measure pca:n=zero");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("n"), std::string::npos) << bad.out;
+  std::filesystem::remove(f);
+}
+
 TEST(Cli, MeasureOfAMalformedFileFailsWithFileAndLine) {
   const std::string f = tmp("sand_cli_bad.xyz");
   std::ofstream(f) << "2\nProperties=species:S:1:pos:R:3:radius:R:1 units=cm\nSi 0 0 0 1\nSi 0 x 0 1\n";

@@ -1,4 +1,4 @@
-// sand measure: structure measures of an aggregate file (extended XYZ).
+// sand measure: structure measures of an aggregate file (extended XYZ) or a generator spec.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -11,6 +11,8 @@
 #include "sand/aggregate/structure.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
+#include "sand/collision/setup.hpp"
+#include "sand/collision/source_spec.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/material.hpp"
 #include "sand/core/provenance.hpp"
@@ -27,7 +29,9 @@ void register_measure(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("measure", "Structure measures of an aggregate: phi_sigma, R_sigma, R_out, R_g, coordination");
-  cmd->add_option("file", o->file, "Aggregate file (extended XYZ)")->required();
+  cmd->add_option("file", o->file,
+                  "Aggregate: an extended XYZ file or a generator spec like tpca:n=200,df=2,kf=1.6 (as collide takes)")
+      ->required();
   cmd->add_option("--orientations", o->mo.orientations, "Directions of the orientation average of sigma")
       ->capture_default_str()
       ->transform(integer_in(1, 100000));
@@ -45,7 +49,11 @@ void register_measure(CLI::App& app) {
     const double rho = o->density.empty() ? Material::quartz().density
                                           : units::parse(o->density, units::Dimension::density, "--density");
     if (!(rho > 0)) throw Error(fmt::format("--density must be positive, got {}", o->density));
-    const aggregate::Aggregate agg = aggregate::read_xyz(o->file);
+    // A spec is built as collide builds its projectile (quartz radius; no seed= means collide's
+    // default --seed 1), so `measure SPEC` measures what `collide SPEC ...` collides.
+    const collision::AggregateSource src = collision::parse_source(o->file);
+    const aggregate::Aggregate agg = src.file.empty() ? collision::load_source(src, Material::quartz(), 1, 1)
+                                                      : aggregate::read_xyz(o->file);
     const aggregate::Structure s = aggregate::measure(agg, o->mo);
     const double a = agg.monomer_radius;
     const double mass = static_cast<double>(s.n) * 4.0 / 3.0 * M_PI * a * a * a * rho;
