@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdio>
+#include <set>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -18,11 +20,25 @@ sand_test::CliResult run(const std::string& args) { return sand_test::run_sand(a
 }  // namespace
 
 TEST(Cli, HelpListsTheSubcommands) {
+  // The names as the first word of the lines under "Subcommands:" (a name found anywhere in the
+  // text passed with the subcommand gone: "recipe" is in analyse's line), and each one runs.
   const auto r = run("--help");
   EXPECT_EQ(r.code, 0);
+  const std::size_t at = r.out.find("Subcommands:\n");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::set<std::string> listed;
+  std::istringstream lines(r.out.substr(at + 13));
+  for (std::string line; std::getline(lines, line) && !line.empty();) {
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    if (!first.empty() && first.back() == ',') first.pop_back();  // "analyse, analyze"
+    listed.insert(first);
+  }
   for (const char* c : {"demo", "material", "validate", "generate", "measure", "render", "collide", "sweep",
                         "analyse", "recipe"}) {
-    EXPECT_NE(r.out.find(c), std::string::npos) << c;
+    EXPECT_TRUE(listed.count(c)) << c << " not listed under Subcommands:\n" << r.out;
+    EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;
   }
 }
 
