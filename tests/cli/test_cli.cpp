@@ -63,6 +63,19 @@ TEST(Cli, VersionNamesTheCheckedOutRevision) {
   EXPECT_NE(r.out.find("(" + head), std::string::npos) << r.out << " vs HEAD " << head;
 }
 
+TEST(Cli, MaterialTakesMaterialAsEveryCommandDoes) {
+  // --material as collide, sweep and validate spell it; --name (the first spelling) still works.
+  const auto a = run("material --material ice --json");
+  const auto b = run("material --name ice --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(a.out.find("\"ice\""), std::string::npos) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  const auto both = run("material --material ice --file x.toml");
+  EXPECT_EQ(both.code, 1);
+  EXPECT_NE(both.out.find("--material or --file"), std::string::npos) << both.out;
+}
+
 TEST(Cli, UnknownSubcommandOrOptionFails) {
   EXPECT_NE(run("frobnicate").code, 0);
   EXPECT_NE(run("collide tpca:n=3 tpca:n=3 --v 1 --no-such-option").code, 0);

@@ -1,4 +1,4 @@
-// sand material [--name quartz|ice | --file F] [--json]
+// sand material [--material quartz|ice | --file F] [--json]   (--name: the old spelling)
 // Prints the material's inputs and the derived contact constants (cgs).
 #include <cstdio>
 #include <string>
@@ -33,7 +33,7 @@ nlohmann::json derived_json(const DerivedConstants& d) {
 }
 
 void run(const MaterialArgs& a, bool name_given) {
-  if (name_given && !a.file.empty()) throw Error("material: give either --name or --file, not both");
+  if (name_given && !a.file.empty()) throw Error("material: give either --material or --file, not both");
   const Material m = a.file.empty() ? Material::by_name(a.name) : Material::from_toml_file(a.file);
   const DerivedConstants d = derive(m);
   if (a.json) {
@@ -81,7 +81,8 @@ void run(const MaterialArgs& a, bool name_given) {
 void register_material(CLI::App& app) {
   auto args = std::make_shared<MaterialArgs>();
   auto* cmd = app.add_subcommand("material", "Print a material's inputs and derived contact constants (cgs)");
-  auto* name = cmd->add_option("--name", args->name, "Preset: quartz (default) or ice");
+  // --material as every other command spells it; --name, the first spelling, still works.
+  auto* name = cmd->add_option("--material,--name", args->name, "Preset: quartz (default) or ice");
   cmd->add_option("--file", args->file, "TOML file (keys radius, density, surface_energy, youngs_modulus, "
                                          "poisson_ratio, xi_crit[, first_contact_energy]; values may carry units)");
   cmd->add_flag("--json", args->json, "JSON output");
