@@ -151,6 +151,29 @@ TEST(Study, SharedOrientationsGiveEveryVelocityTheSameGeometry) {
   EXPECT_NE(find(per, 100.0, 0.5, 1).seed, find(per, 250.0, 0.5, 1).seed);
 }
 
+TEST(Study, BreakCostFamilyTakesItsParametersAndKeepsOtherIds) {
+  const std::string fam = std::string("[engine]\nmodel = \"break-cost\"\nbreak_cost = 0.2\nfirst_contact = \"once\"\n");
+  const auto a = expand(parse_study(kStudy + fam, "s.toml"));
+  EXPECT_EQ(a[0].spec.engine.model, sand::physics::ContactModel::break_cost);
+  EXPECT_EQ(a[0].spec.engine.break_cost.beta, 0.2);
+  EXPECT_FALSE(a[0].spec.engine.break_cost.every);
+  EXPECT_EQ(a[0].to_json(parse_study(kStudy + fam, "s.toml"))["model"], "break-cost beta=0.2 once");
+  std::string other = fam;
+  other.replace(other.find("0.2"), 3, "0.4");
+  const auto b = expand(parse_study(kStudy + other, "s.toml"));
+  EXPECT_NE(a[0].id, b[0].id);    // another beta, another collision
+  EXPECT_EQ(a[0].seed, b[0].seed);  // ... with the same orientations
+  // Every other model keeps the ids it had before the family existed.
+  const auto plain = expand(parse_study(kStudy, "s.toml"));
+  const auto pd09 = expand(parse_study(kStudy + std::string("[engine]\nmodel = \"pd09\"\n"), "s.toml"));
+  EXPECT_EQ(plain[0].id, pd09[0].id);
+  EXPECT_NE(error_of(kStudy + std::string("[engine]\nmodel = \"break-cost\"\n")).find("break_cost"), std::string::npos);
+  EXPECT_NE(error_of(kStudy + std::string("[engine]\nmodel = \"jkr\"\nbreak_cost = 0.5\n")).find("break-cost"),
+            std::string::npos);
+  EXPECT_NE(error_of(kStudy + std::string("[engine]\nmodel = \"break-cost\"\nbreak_cost = 1.5\n")).find("[0, 1]"),
+            std::string::npos);
+}
+
 TEST(Study, SharesPartitionTheTasks) {
   const auto tasks = expand(parse_study(kStudy, "s.toml"));
   std::multiset<std::string> all;

@@ -21,6 +21,8 @@ struct ValidateArgs {
   std::vector<std::string> names;
   bool list = false, json = false;
   std::string model = "pd09";
+  double break_cost = -1;          // beta of --model break-cost
+  std::string first_contact;       // every | once, with --model break-cost
   std::string material = "quartz", material_file;
   double dt_fraction = 0.1;
   int threads = 2;
@@ -46,6 +48,11 @@ void run(const ValidateArgs& a) {
   if (a.threads < 1) throw Error(fmt::format("validate: --threads must be >= 1, got {}", a.threads));
   opt.dt_fraction = a.dt_fraction;
   opt.model = physics::parse_contact_model(a.model, "validate --model");
+  const bool family = opt.model == physics::ContactModel::break_cost;
+  if (!family && (a.break_cost >= 0 || !a.first_contact.empty()))
+    throw Error("validate: --break-cost and --first-contact go with --model break-cost");
+  if (family && a.break_cost < 0) throw Error("validate: --model break-cost needs --break-cost BETA (in [0, 1])");
+  if (family) opt.break_cost = {a.break_cost, a.first_contact != "once"};
   opt.threads = a.threads;
   opt.seed = a.seed;
   opt.energy_steps = a.energy_steps;
@@ -62,7 +69,7 @@ void run(const ValidateArgs& a) {
       nlohmann::json j = physics::to_json(r);
       j["program"] = program_info();
       j["material"] = material_json(opt.material);
-      j["inputs"] = {{"dt_fraction", opt.dt_fraction}, {"model", physics::name(opt.model)},
+      j["inputs"] = {{"dt_fraction", opt.dt_fraction}, {"model", physics::describe(opt.model, opt.break_cost)},
                      {"threads", opt.threads}, {"seed", opt.seed}};
       items.push_back(j);
     }
@@ -89,6 +96,9 @@ void register_validate(CLI::App& app) {
   cmd->add_flag("--json", args->json, "JSON output: one object, or a list");
   cmd->add_option("--model", args->model, "contact-model preset checked: " + physics::contact_model_names() +
                                               " (default pd09; `models` checks every preset)");
+  cmd->add_option("--break-cost", args->break_cost, "with --model break-cost: its beta in [0, 1]")->check(real_in(0.0, 1.0));
+  cmd->add_option("--first-contact", args->first_contact, "with --model break-cost: every (default) or once")
+      ->check(CLI::IsMember({"every", "once"}));
   cmd->add_option("--material", args->material, "Preset material: quartz (default) or ice");
   cmd->add_option("--material-file", args->material_file, "Material TOML file");
   cmd->add_option("--dt-fraction", args->dt_fraction, "Time step as a fraction of t_c (default 0.1)")

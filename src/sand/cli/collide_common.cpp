@@ -29,6 +29,12 @@ void add_collide_options(CLI::App* cmd, CollideOptions& o, bool velocity_require
       ->check(real_in(1e-6, 1.0));
   cmd->add_option("--model", o.model, "contact-model preset: " + physics::contact_model_names() +
                                          " (default: the material file's `model`, else pd09; docs/contact-models.md)");
+  cmd->add_option("--break-cost", o.break_cost,
+                  "with --model break-cost: the share beta in [0, 1] of E_br - E_break_jkr a break costs")
+      ->check(real_in(0.0, 1.0));
+  cmd->add_option("--first-contact", o.first_contact,
+                  "with --model break-cost: the first-contact loss at every contact formation or once per pair")
+      ->check(CLI::IsMember({"every", "once"}));
   cmd->add_option("--tvis", o.tvis, "viscoelastic normal damping time [s] (default 0: off)")
       ->check(real_in(0.0, 1e6));
   auto* name = cmd->add_option("--material", o.material, "material preset: quartz | ice");
@@ -47,6 +53,11 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
   if (!o.dt.empty()) require_positive(spec.engine.dt, "--dt", o.dt);
   spec.engine.dt_fraction = o.dt_fraction;
   spec.engine.model = physics::resolve_contact_model(o.model, spec.material, "--model");
+  const bool family = spec.engine.model == physics::ContactModel::break_cost;
+  if (!family && (o.break_cost >= 0 || !o.first_contact.empty()))
+    throw Error("--break-cost and --first-contact go with --model break-cost");
+  if (family && o.break_cost < 0) throw Error("--model break-cost needs --break-cost BETA (in [0, 1])");
+  if (family) spec.engine.break_cost = {o.break_cost, o.first_contact != "once"};
   spec.engine.viscoelastic_tvis = o.tvis;
   spec.max_sim_time = o.max_time.empty() ? 0.0 : units::parse(o.max_time, units::Dimension::time, "--max-time");
   if (!o.max_time.empty()) require_positive(spec.max_sim_time, "--max-time", o.max_time);
@@ -78,7 +89,7 @@ int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
   std::printf("collision: N1 = %zu (phi_sigma %.3f), N2 = %zu (phi_sigma %.3f), v = %.4g cm/s, b = %.3g b_max\n",
               r["N1"].get<std::size_t>(), r["projectile_phi_sigma"].get<double>(), r["N2"].get<std::size_t>(),
               r["target_phi_sigma"].get<double>(), spec.velocity, spec.b_frac);
-  std::printf("contact model: %s%s (docs/contact-models.md)\n", r["model"]["name"].get<std::string>().c_str(),
+  std::printf("contact model: %s%s (docs/contact-models.md)\n", r["model"]["description"].get<std::string>().c_str(),
               spec.engine.model == physics::default_contact_model() ? " (pd09, the default)" : "");
   std::printf("impact energy E = %.4g erg = %.4g N E_br = %.4g N E_roll\n", r["E"].get<double>(),
               r["E_over_N_Ebr"].get<double>(), r["E_over_N_Eroll"].get<double>());

@@ -23,6 +23,8 @@ struct CollideOptions {
   std::string dt;          // "" = automatic
   double dt_fraction = 0.1;
   std::string model;        // "" = the material file's model, else pd09
+  double break_cost = -1;   // beta of --model break-cost (< 0: not given)
+  std::string first_contact;  // "" (every) | "every" | "once", with --model break-cost
   double tvis = 0.0;
   std::string material = "quartz";
   std::string material_file;

@@ -31,7 +31,7 @@ nlohmann::json source_json(const AggregateSource& s) {
 }
 
 nlohmann::json engine_json(const physics::EngineOptions& e) {
-  return {{"dt", e.dt},
+  nlohmann::json j = {{"dt", e.dt},
           {"dt_fraction", e.dt_fraction},
           {"threads", e.threads},
           {"model", physics::name(e.model)},
@@ -41,6 +41,11 @@ nlohmann::json engine_json(const physics::EngineOptions& e) {
           {"rolling_modifier", e.rolling_modifier},
           {"sliding_modifier", e.sliding_modifier},
           {"twisting_modifier", e.twisting_modifier}};
+  if (e.model == physics::ContactModel::break_cost) {
+    j["break_cost"] = e.break_cost.beta;
+    j["first_contact"] = e.break_cost.every ? "every" : "once";
+  }
+  return j;
 }
 
 nlohmann::json budget_json(const physics::EnergyBudget& b) {
@@ -83,12 +88,17 @@ nlohmann::json record_header(const CollisionSpec& spec, const SetUp& set, const 
   out["program"] = program_info();
   out["material"] = material_json(spec.material);
   {
-    const physics::ModelEnergies me = physics::model_energies(spec.engine.model, dc);
+    const physics::ModelEnergies me = physics::model_energies(spec.engine.model, dc, spec.engine.break_cost);
     out["model"] = {{"name", physics::name(spec.engine.model)},
+                    {"description", physics::describe(spec.engine.model, spec.engine.break_cost)},
                     {"first_contact_energy", me.first_contact},
                     {"every_contact", me.every_contact},
                     {"break_extra_energy", me.break_extra},
                     {"units", "erg"}};
+    if (spec.engine.model == physics::ContactModel::break_cost) {
+      out["model"]["break_cost"] = spec.engine.break_cost.beta;
+      out["model"]["first_contact"] = spec.engine.break_cost.every ? "every" : "once";
+    }
   }
   out["seed"] = spec.seed;
   out["inputs"] = to_json(spec);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -18,6 +19,9 @@ constexpr std::array kModels{
                      "E_br - 0.9355 F_c delta_c removed at every contact formation"},
     ContactModelInfo{ContactModel::break_scaled, "break-scaled",
                      "a contact costs E_br(scaled) to break; the first touch charges 0.6071 F_c delta_c"},
+    ContactModelInfo{ContactModel::break_cost, "break-cost",
+                     "a contact costs E_break_jkr + beta (E_br - E_break_jkr) to break (--break-cost beta); "
+                     "the first touch charges the rest of E_br, once or at every formation"},
 };
 
 constexpr ContactModel kDefault = default_contact_model();
@@ -52,7 +56,17 @@ ContactModel resolve_contact_model(std::string_view requested, const Material& m
   return kDefault;
 }
 
-ModelEnergies model_energies(ContactModel model, const DerivedConstants& d) {
+void check_break_cost(const BreakCost& p, std::string_view where) {
+  if (!std::isfinite(p.beta) || p.beta < 0.0 || p.beta > 1.0)
+    throw Error(fmt::format("{}: the break cost beta must be in [0, 1], got {}", where, p.beta));
+}
+
+std::string describe(ContactModel model, const BreakCost& p) {
+  if (model != ContactModel::break_cost) return std::string(name(model));
+  return fmt::format("break-cost beta={:g} {}", p.beta, p.every ? "every" : "once");
+}
+
+ModelEnergies model_energies(ContactModel model, const DerivedConstants& d, const BreakCost& p) {
   ModelEnergies e;
   switch (model) {
     case ContactModel::jkr:
@@ -70,6 +84,13 @@ ModelEnergies model_energies(ContactModel model, const DerivedConstants& d) {
       // touch takes E_br - (touch-to-break JKR cycle) - break_extra = E_break_jkr - cycle.
       e.break_extra = std::max(0.0, d.E_br - d.E_break_jkr);
       e.first_contact = std::max(0.0, d.first_contact_energy - e.break_extra);
+      break;
+    case ContactModel::break_cost:
+      // The same arithmetic as break-scaled with beta of its break extra: beta = 1 gives its
+      // energies to the bit, beta = 0 those of first-contact(-every).
+      e.break_extra = p.beta * std::max(0.0, d.E_br - d.E_break_jkr);
+      e.first_contact = std::max(0.0, d.first_contact_energy - e.break_extra);
+      e.every_contact = p.every;
       break;
   }
   return e;

@@ -16,6 +16,12 @@
 ///                        top of the JKR break (a separating pair that holds less snaps back
 ///                        into contact); the first touch charges what is left for a pair to
 ///                        stick below 1/2 mu v^2 = E_br, 0.6071 F_c delta_c
+///   break-cost           the family between them (issue 23): a break costs E_break_jkr +
+///                        beta (E_br - E_break_jkr) (refused as in break-scaled when the pair
+///                        cannot pay), the first touch charges E_fc - beta (E_br - E_break_jkr),
+///                        once per pair or at every formation. beta = 0, every: first-contact-
+///                        every; beta = 0, once: first-contact; beta = 1, once: break-scaled, to
+///                        the bit. A pair sticks below 1/2 mu v^2 = E_br for every beta.
 ///   pd09                 the default: the preset the calibration at N = 1000 picked
 #include <cstdint>
 #include <span>
@@ -26,7 +32,17 @@
 
 namespace sand::physics {
 
-enum class ContactModel : std::uint8_t { jkr, first_contact, first_contact_every, break_scaled };
+enum class ContactModel : std::uint8_t { jkr, first_contact, first_contact_every, break_scaled, break_cost };
+
+/// The parameters of the break-cost family (read only by ContactModel::break_cost).
+struct BreakCost {
+  double beta = 0.0;  // share of E_br - E_break_jkr charged when a contact breaks, in [0, 1]
+  bool every = true;  // the first-contact loss at every contact formation (else once per pair)
+};
+/// Throws sand::Error naming `where` unless beta is finite and in [0, 1].
+void check_break_cost(const BreakCost& p, std::string_view where);
+/// "break-cost beta=0.2 every" for the family, the preset's name otherwise.
+[[nodiscard]] std::string describe(ContactModel model, const BreakCost& p);
 
 struct ContactModelInfo {
   ContactModel model;
@@ -55,6 +71,6 @@ struct ModelEnergies {
   bool every_contact = false; // at every formation (true) or only the first of each pair
   double break_extra = 0;     // removed from a separating pair when its contact breaks
 };
-[[nodiscard]] ModelEnergies model_energies(ContactModel model, const DerivedConstants& d);
+[[nodiscard]] ModelEnergies model_energies(ContactModel model, const DerivedConstants& d, const BreakCost& p = {});
 
 }  // namespace sand::physics

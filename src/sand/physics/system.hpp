@@ -22,6 +22,7 @@ struct EngineOptions {
   int threads = 1;            // OpenMP threads (results do not depend on it)
   /// Which extra losses a run charges (contact_model.hpp, docs/contact-models.md).
   ContactModel model = default_contact_model();
+  BreakCost break_cost;       // the family's parameters (model break-cost only)
   bool inelastic = true;      // false: rolling/sliding/twisting springs never slip (energy tests)
   bool breaking = true;       // false: contacts never break
   double viscoelastic_tvis = 0.0;  // normal damping time [s]; 0 = off (default, as the seed)

@@ -164,9 +164,10 @@ std::vector<ValidationResult> validate_jkr(const ValidationOptions& opt) {
 }
 
 // ------------------------------------------------------------------------------ sticking ---
-double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction) {
+double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction, const BreakCost& p) {
   EngineOptions eo;
   eo.model = model;
+  eo.break_cost = p;
   eo.dt_fraction = dt_fraction;
   System s(m, eo);
   const double r = m.radius;
@@ -187,28 +188,29 @@ double pair_restitution(const Material& m, double v, ContactModel model, double 
   return 0.0;
 }
 
-double expected_sticking_energy(const DerivedConstants& d, ContactModel model) {
+double expected_sticking_energy(const DerivedConstants& d, ContactModel model, const BreakCost& p) {
   const double cycle = (jkr::energy_scaled(jkr::s_break()) - jkr::energy_scaled(jkr::s_touch())) * d.F_c * d.delta_c;
-  const ModelEnergies e = model_energies(model, d);
+  const ModelEnergies e = model_energies(model, d, p);
   return cycle + e.first_contact + e.break_extra;
 }
 
-double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction) {
+double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction, const BreakCost& p) {
   const DerivedConstants d = derive(m);
-  const double guess = std::sqrt(4.0 * expected_sticking_energy(d, model) / d.mass);
+  const double guess = std::sqrt(4.0 * expected_sticking_energy(d, model, p) / d.mass);
   double lo = 0.5 * guess, hi = 2.0 * guess;
-  if (pair_restitution(m, lo, model, dt_fraction) > 0.0 || pair_restitution(m, hi, model, dt_fraction) == 0.0)
+  if (pair_restitution(m, lo, model, dt_fraction, p) > 0.0 || pair_restitution(m, hi, model, dt_fraction, p) == 0.0)
     throw Error("validate sticking: threshold not bracketed in [0.5, 2] x the expected value");
   for (int it = 0; it < 30 && hi - lo > 1e-5 * guess; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (pair_restitution(m, mid, model, dt_fraction) > 0.0) hi = mid; else lo = mid;
+    if (pair_restitution(m, mid, model, dt_fraction, p) > 0.0) hi = mid; else lo = mid;
   }
   return 0.5 * (lo + hi);
 }
 
-bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction) {
+bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction, const BreakCost& p) {
   EngineOptions eo;
   eo.model = model;
+  eo.break_cost = p;
   eo.dt_fraction = dt_fraction;
   System s(m, eo);
   const DerivedConstants& d = s.constants();
@@ -222,15 +224,15 @@ bool pair_separates(const Material& m, double e, ContactModel model, double dt_f
   return s.contact_count() == 0 && s.velocities()[1].x - s.velocities()[0].x > 0.0;
 }
 
-double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction) {
+double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction, const BreakCost& p) {
   const DerivedConstants d = derive(m);
-  const double guess = d.E_break_jkr + model_energies(model, d).break_extra;
+  const double guess = d.E_break_jkr + model_energies(model, d, p).break_extra;
   double lo = 0.5 * guess, hi = 2.0 * guess;
-  if (pair_separates(m, lo, model, dt_fraction) || !pair_separates(m, hi, model, dt_fraction))
+  if (pair_separates(m, lo, model, dt_fraction, p) || !pair_separates(m, hi, model, dt_fraction, p))
     throw Error("validate breaking: separation energy not bracketed in [0.5, 2] x the expected value");
   for (int it = 0; it < 30 && hi - lo > 1e-5 * guess; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (pair_separates(m, mid, model, dt_fraction)) hi = mid; else lo = mid;
+    if (pair_separates(m, mid, model, dt_fraction, p)) hi = mid; else lo = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -238,15 +240,16 @@ double pair_separation_energy(const Material& m, ContactModel model, double dt_f
 std::vector<ValidationResult> validate_sticking(const ValidationOptions& opt) {
   const DerivedConstants d = derive(opt.material);
   std::vector<ValidationResult> out;
-  const double v = pair_sticking_velocity(opt.material, opt.model, opt.dt_fraction);
-  const double expected = std::sqrt(4.0 * expected_sticking_energy(d, opt.model) / d.mass);
-  out.push_back(make(fmt::format("sticking.velocity[{}]", name(opt.model)), v, expected, "cm/s",
+  const double v = pair_sticking_velocity(opt.material, opt.model, opt.dt_fraction, opt.break_cost);
+  const double expected = std::sqrt(4.0 * expected_sticking_energy(d, opt.model, opt.break_cost) / d.mass);
+  out.push_back(make(fmt::format("sticking.velocity[{}]", describe(opt.model, opt.break_cost)), v, expected, "cm/s",
                      opt.model == ContactModel::jkr ? 0.01 : 0.02));
   nlohmann::json curve = nlohmann::json::array();
   for (double vm : {0.05, 0.1, 0.13, 0.14, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 3.0, 5.0, 10.0}) {
-    curve.push_back({{"v", vm * 100.0}, {"restitution", pair_restitution(opt.material, vm * 100.0, opt.model, opt.dt_fraction)}});
+    curve.push_back({{"v", vm * 100.0},
+                     {"restitution", pair_restitution(opt.material, vm * 100.0, opt.model, opt.dt_fraction, opt.break_cost)}});
   }
-  out.back().extra = {{"model", name(opt.model)},
+  out.back().extra = {{"model", describe(opt.model, opt.break_cost)},
                       {"dt_over_t_c", opt.dt_fraction},
                       {"restitution_curve", curve},
                       {"units", "v in cm/s"}};
@@ -256,15 +259,25 @@ std::vector<ValidationResult> validate_sticking(const ValidationOptions& opt) {
 std::vector<ValidationResult> validate_models(const ValidationOptions& opt) {
   const DerivedConstants d = derive(opt.material);
   std::vector<ValidationResult> out;
-  for (const ContactModelInfo& info : contact_models()) {
-    const double v = pair_sticking_velocity(opt.material, info.model, opt.dt_fraction);
-    out.push_back(make(fmt::format("models.sticking_velocity[{}]", info.name), v,
-                       std::sqrt(4.0 * expected_sticking_energy(d, info.model) / d.mass), "cm/s",
-                       info.model == ContactModel::jkr ? 0.01 : 0.02));
-    const double e = pair_separation_energy(opt.material, info.model, opt.dt_fraction);
-    out.push_back(make(fmt::format("models.separation_energy[{}]", info.name), e,
-                       d.E_break_jkr + model_energies(info.model, d).break_extra, "erg", 0.02));
+  auto check = [&](ContactModel model, const BreakCost& p) {
+    const std::string label = describe(model, p);
+    const double v = pair_sticking_velocity(opt.material, model, opt.dt_fraction, p);
+    out.push_back(make(fmt::format("models.sticking_velocity[{}]", label), v,
+                       std::sqrt(4.0 * expected_sticking_energy(d, model, p) / d.mass), "cm/s",
+                       model == ContactModel::jkr ? 0.01 : 0.02));
+    const double e = pair_separation_energy(opt.material, model, opt.dt_fraction, p);
+    out.push_back(make(fmt::format("models.separation_energy[{}]", label), e,
+                       d.E_break_jkr + model_energies(model, d, p).break_extra, "erg", 0.02));
     out.back().extra = {{"over_E_br", e / d.E_br}};
+  };
+  for (const ContactModelInfo& info : contact_models()) {
+    if (info.model == ContactModel::break_cost) {
+      // The family between first-contact(-every) and break-scaled, at its ends and inside.
+      for (const double beta : {0.0, 0.3, 1.0}) check(info.model, BreakCost{beta, true});
+      check(info.model, BreakCost{0.3, false});
+    } else {
+      check(info.model, {});
+    }
   }
   return out;
 }
@@ -332,10 +345,10 @@ std::vector<ValidationResult> validate_breaking(const ValidationOptions& opt) {
   out.push_back(make("breaking.pull_off_force", -f_min, d.F_c, "dyn", 0.01));
   // What the model charges for breaking a contact at rest, from the dynamics: the least kinetic
   // energy that separates a bonded pair (JKR 1.5426 F_c delta_c; break-scaled E_br).
-  const double e_sep = pair_separation_energy(opt.material, opt.model, opt.dt_fraction);
-  out.push_back(make(fmt::format("breaking.separation_energy[{}]", name(opt.model)), e_sep,
-                     d.E_break_jkr + model_energies(opt.model, d).break_extra, "erg", 0.02));
-  out.back().extra = {{"model", name(opt.model)}, {"over_E_br", e_sep / d.E_br}};
+  const double e_sep = pair_separation_energy(opt.material, opt.model, opt.dt_fraction, opt.break_cost);
+  out.push_back(make(fmt::format("breaking.separation_energy[{}]", describe(opt.model, opt.break_cost)), e_sep,
+                     d.E_break_jkr + model_energies(opt.model, d, opt.break_cost).break_extra, "erg", 0.02));
+  out.back().extra = {{"model", describe(opt.model, opt.break_cost)}, {"over_E_br", e_sep / d.E_br}};
   return out;
 }
 

@@ -49,6 +49,7 @@ struct ValidationOptions {
   Material material = Material::quartz();
   double dt_fraction = 0.1;        // time step as a fraction of t_c
   ContactModel model = default_contact_model();  // the contact-model preset checked
+  BreakCost break_cost;            // with model break-cost: its beta and once / every
   int threads = 2;                 // threads: the count compared with 1
   std::uint64_t seed = 1;          // clusters
   std::uint64_t energy_steps = 100000;  // energy: steps of the drift run
@@ -73,17 +74,21 @@ struct ValidationOptions {
 
 /// Head-on pair at relative speed v [cm/s]: returns the coefficient of restitution (0 if the
 /// pair stuck) under a contact model.
-[[nodiscard]] double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction);
+[[nodiscard]] double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction,
+                                      const BreakCost& p = {});
 /// Sticking threshold of a head-on pair by bisection [cm/s].
-[[nodiscard]] double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction);
+[[nodiscard]] double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction,
+                                            const BreakCost& p = {});
 /// The energy the model expects a head-on pair to need to bounce, 1/2 mu v_stick^2: the JKR
 /// touch-to-break cycle plus the model's first-contact and break losses [erg].
-[[nodiscard]] double expected_sticking_energy(const DerivedConstants& d, ContactModel model);
+[[nodiscard]] double expected_sticking_energy(const DerivedConstants& d, ContactModel model, const BreakCost& p = {});
 /// Whether a pair bonded at rest at the JKR equilibrium, given relative kinetic energy e [erg]
 /// along the line of centres (apart), ends up separated (no contact, receding).
-[[nodiscard]] bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction);
+[[nodiscard]] bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction,
+                                  const BreakCost& p = {});
 /// The least such energy, by bisection [erg]: what breaking a contact at rest costs.
-[[nodiscard]] double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction);
+[[nodiscard]] double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction,
+                                            const BreakCost& p = {});
 
 /// A random tree cluster of n monomers for tests and benchmarks: each new monomer is attached
 /// to a random earlier one at centre distance 2 r0 - overlap, in a random direction, and kept

@@ -72,7 +72,8 @@ Collision collision_from_record(const nlohmann::json& r) {
   c.settled = !r.contains("settled") || !r["settled"].is_boolean() || r["settled"].get<bool>();
   c.fake = r.contains("fake") && r["fake"].is_boolean() && r["fake"].get<bool>();
   if (t.contains("model") && t["model"].is_string()) c.model = t["model"].get<std::string>();
-  else if (r.contains("model") && r["model"].is_object()) c.model = r["model"].value("name", std::string());
+  else if (r.contains("model") && r["model"].is_object())  // the family's runs differ by beta: its description
+    c.model = r["model"].value("description", r["model"].value("name", std::string()));
   if (r.contains("program") && r["program"].is_object())
     c.version = r["program"].value("version", std::string("?")) + " (" + r["program"].value("git", std::string("?")) + ")";
   if (r.contains("material") && r["material"].is_object())

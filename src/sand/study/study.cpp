@@ -125,7 +125,7 @@ nlohmann::json spec_json(const collision::CollisionSpec& s) {
   };
   const auto& e = s.engine;
   const auto& m = s.material;
-  return {{"projectile", source(s.projectile)},
+  nlohmann::json j = {{"projectile", source(s.projectile)},
           {"target", source(s.target)},
           {"velocity", s.velocity},
           {"b_frac", s.b_frac},
@@ -141,6 +141,12 @@ nlohmann::json spec_json(const collision::CollisionSpec& s) {
             {"twisting_modifier", e.twisting_modifier}}},
           {"max_sim_time", s.max_sim_time},
           {"max_wall_seconds", s.max_wall_seconds}};
+  // Only the family's runs carry its parameters, so that every other task keeps its id.
+  if (e.model == physics::ContactModel::break_cost) {
+    j["engine"]["break_cost"] = e.break_cost.beta;
+    j["engine"]["first_contact"] = e.break_cost.every ? "every" : "once";
+  }
+  return j;
 }
 
 nlohmann::json Task::to_json(const Study& study) const {
@@ -154,7 +160,7 @@ nlohmann::json Task::to_json(const Study& study) const {
                       {"b_frac", b_frac},
                       {"orientation", orientation},
                       {"realisation", realisation},
-                      {"model", physics::name(model)},
+                      {"model", physics::describe(model, spec.engine.break_cost)},
                       {"seed", seed},
                       {"m0", d.mass},
                       {"E_br", d.E_br},
@@ -261,7 +267,7 @@ void parse_engine_and_models(const toml::table& root, Ctx& ctx, Study& st, const
     if (!t) ctx.fail(*n, "key 'engine' must be a table [engine]");
     ctx.check_keys(*t,
                    {"dt", "dt_fraction", "model", "viscoelastic_tvis", "rolling_modifier", "sliding_modifier",
-                    "twisting_modifier"},
+                    "twisting_modifier", "break_cost", "first_contact"},
                    "[engine]");
     auto& e = st.engine;
     auto positive = [&](const char* key, double& out, units::Dimension d, bool allow_zero) {
@@ -285,9 +291,30 @@ void parse_engine_and_models(const toml::table& root, Ctx& ctx, Study& st, const
         ctx.fail(*v, err.what());
       }
     }
+    // The break-cost family's parameters (contact_model.hpp), with engine.model = "break-cost" only.
+    const bool family = st.models.size() == 1 && st.models.front() == physics::ContactModel::break_cost;
+    if (auto v = t->get("break_cost")) {
+      if (!family) ctx.fail(*v, "key 'engine.break_cost': needs engine.model = \"break-cost\"");
+      e.break_cost.beta = ctx.quantity(*v, units::Dimension::dimensionless, "engine.break_cost");
+      try {
+        physics::check_break_cost(e.break_cost, "key 'engine.break_cost'");
+      } catch (const Error& err) {
+        ctx.fail(*v, err.what());
+      }
+    } else if (family) {
+      ctx.fail(*n, "[engine]: model \"break-cost\" needs break_cost = beta (in [0, 1])");
+    }
+    if (auto v = t->get("first_contact")) {
+      if (!family) ctx.fail(*v, "key 'engine.first_contact': needs engine.model = \"break-cost\"");
+      const std::string f = ctx.string(*v, "engine.first_contact");
+      if (f != "once" && f != "every") ctx.fail(*v, fmt::format("key 'engine.first_contact': expected once or every, got '{}'", f));
+      e.break_cost.every = f == "every";
+    }
   }
   st.engine.threads = 1;
   if (auto n = root.get("models")) {
+    if (auto e = root.get("engine"); e && e->as_table() && (e->as_table()->get("break_cost") || e->as_table()->get("first_contact")))
+      ctx.fail(*n, "key 'models': engine.break_cost and engine.first_contact go with engine.model = \"break-cost\" alone");
     auto a = n->as_array();
     if (!a || a->empty()) ctx.fail(*n, "key 'models': expected a non-empty list of contact-model names");
     for (std::size_t i = 0; i < a->size(); ++i) {
