@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -57,21 +58,30 @@ TEST(RecipeCli, SampleConservesMonomers) {
   EXPECT_EQ(run("--m1 2.398e-9 --m2 1.199e-9 --phi1 0.13 --phi2 0.2 --v 8m/s --sample --seed 5 --json").out, r.out);
 }
 
+TEST(RecipeCli, KernelNeedsPhi1) {
+  // phi has no default: a kernel at a phi the user never chose was written without a word.
+  const std::string out = ::testing::TempDir() + "sand_recipe_no_phi.npy";
+  const CliRun r = run("--kernel " + out + " --grid 1e-9:1e-6:4 --v 300");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("--kernel needs --phi1"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::ifstream(out).good());
+}
+
 TEST(RecipeCli, KernelBelowAMonomerIsRefusedOrSaid) {
   const std::string out = ::testing::TempDir() + "sand_recipe_below_k.npy";
-  const CliRun refused = run("--kernel " + out + " --grid 1e-12:1e-9:8 --v 300");
+  const CliRun refused = run("--kernel " + out + " --grid 1e-12:1e-9:8 --phi1 0.155 --v 300");
   EXPECT_EQ(refused.rc, 1);
   EXPECT_NE(refused.out.find("below one monomer mass"), std::string::npos) << refused.out;
   EXPECT_NE(refused.out.find("--below-monomer monomer"), std::string::npos) << refused.out;
-  const CliRun text = run("--kernel " + out + " --grid 1e-12:1e-9:8 --v 300 --below-monomer monomer");
+  const CliRun text = run("--kernel " + out + " --grid 1e-12:1e-9:8 --phi1 0.155 --v 300 --below-monomer monomer");
   EXPECT_EQ(text.rc, 0) << text.out;
   EXPECT_NE(text.out.find("1 bins below one monomer mass"), std::string::npos) << text.out;
-  const CliRun js = run("--kernel " + out + " --grid 1e-12:1e-9:8 --v 300 --below-monomer monomer --json");
+  const CliRun js = run("--kernel " + out + " --grid 1e-12:1e-9:8 --phi1 0.155 --v 300 --below-monomer monomer --json");
   ASSERT_EQ(js.rc, 0) << js.out;
   const auto j = nlohmann::json::parse(js.out);
   EXPECT_EQ(j["below_monomer_bins"], 1);
   EXPECT_EQ(j["inputs"]["below_monomer"], "monomer");
-  const CliRun bad = run("--kernel " + out + " --grid 1e-12:1e-9:8 --v 300 --below-monomer drop");
+  const CliRun bad = run("--kernel " + out + " --grid 1e-12:1e-9:8 --phi1 0.155 --v 300 --below-monomer drop");
   EXPECT_EQ(bad.rc, 1);
   EXPECT_NE(bad.out.find("--below-monomer"), std::string::npos) << bad.out;
   std::remove(out.c_str());

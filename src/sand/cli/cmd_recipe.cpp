@@ -133,9 +133,11 @@ void run(const RecipeArgs& a) {
   if (!a.kernel_out.empty()) {
     if (a.grid.empty()) throw Error("--kernel needs --grid MIN:MAX:N");
     if (a.v.empty()) throw Error("--kernel needs --v");
-    const double phi = std::isnan(a.phi1) ? 0.155 : a.phi1;
     const double v = units::parse(a.v, Dimension::velocity, "--v");
     const std::vector<double> centres = parse_grid(a.grid);
+    // No default: the kernel depends on phi throughout, and a silent 0.155 looked like an answer.
+    if (std::isnan(a.phi1)) throw Error("--kernel needs --phi1 (the filling factor of every bin, e.g. 0.155)");
+    const double phi = a.phi1;
     if (a.below_monomer != "error" && a.below_monomer != "monomer")
       throw Error(fmt::format("--below-monomer must be 'error' or 'monomer', got '{}'", a.below_monomer));
     const sr::Kernel K = sr::kernel(recipe, centres, {phi}, {v},
