@@ -25,3 +25,8 @@ set_tests_properties(study.reproduction_plots PROPERTIES LABELS "study" TIMEOUT 
 add_test(NAME study.shipped_recipe_n1000
          COMMAND bash ${_study_dir}/shipped_recipe.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study.shipped_recipe_n1000 PROPERTIES LABELS "study" TIMEOUT 120)
+# The second reproduction (issue 22): the paper's classes, 1296 + 144 collisions.
+add_test(NAME study.shipped_recipe_classes
+         COMMAND bash ${_study_dir}/shipped_recipe.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR} classes
+                 seed-global-classes seed-local-classes 1296)
+set_tests_properties(study.shipped_recipe_classes PROPERTIES LABELS "study" TIMEOUT 180)
