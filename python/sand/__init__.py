@@ -11,7 +11,8 @@ The whole pipeline of the ``sand`` program on numpy arrays (docs/python.md):
 
 Units are cgs everywhere (cm, g, s, erg, cm/s); an argument given as a string may carry a unit
 ("1m/s", "0.6um"), as on the command line. Bad input raises ValueError (sand.Error is one)
-naming the argument.
+naming the argument; a missing input file raises FileNotFoundError (sand.MissingFileError,
+also a sand.Error).
 """
 import math as _math
 import os as _os
@@ -21,18 +22,28 @@ import numpy as _np
 from . import _sand
 from ._sand import Error, Material, parse_contact_model, generator_methods, program_info, have_hdf5
 from ._aggregate import Aggregate, to_ase, from_ase
+from ._files import MissingFileError, need_file as _need_file
 from . import recipe
 
 __all__ = [
     "Error", "Material", "contact_models", "parse_contact_model", "model_energies", "generator_methods",
     "program_info", "Aggregate", "generate", "read_xyz", "write_xyz", "measure", "to_ase", "from_ase", "collide",
-    "sweep", "analyse", "recipe", "quantity", "have_hdf5",
+    "sweep", "analyse", "recipe", "quantity", "have_hdf5", "MissingFileError",
 ]
 
 __version__ = program_info().get("version", "unknown")
 
 # An installed package carries the shipped recipe tables (sand/data/recipe); the recipe reads
 # SAND_RECIPE_TABLES when no table folder is given.
+# Material.from_toml (compiled) says a missing file as Python does, too.
+_from_toml = Material.from_toml
+def _material_from_toml(path):
+    return _from_toml(_need_file(path, "material file"))
+
+
+_material_from_toml.__doc__ = _from_toml.__doc__
+Material.from_toml = staticmethod(_material_from_toml)
+
 _tables = _os.path.join(_os.path.dirname(__file__), "data", "recipe")
 if _os.path.isdir(_tables):
     _os.environ.setdefault("SAND_RECIPE_TABLES", _tables)
@@ -79,7 +90,7 @@ def _material(material):
         if material in ("quartz", "ice"):
             return Material.by_name(material)
         if material.endswith(".toml"):
-            return Material.from_toml(material)
+            return Material.from_toml(_need_file(material, "material file"))
     raise ValueError(f"material: expected 'quartz', 'ice', a .toml file or a sand.Material, got {material!r}")
 
 
@@ -143,9 +154,9 @@ def generate(method="tpca", n=100, seed=1, df=2.0, kf=1.6, radius=6e-5, target_p
 def read_xyz(path):
     """Read an extended-XYZ aggregate (docs/file-format.md) into a sand.Aggregate.
 
-    Raises ValueError "FILE:LINE: reason" on malformed input (wrong columns, NaN, negative
-    radius, zero or overlapping monomers)."""
-    pos, r, info = _sand.read_xyz(_os.fspath(path))
+    Raises FileNotFoundError if there is no such file, ValueError "FILE:LINE: reason" on
+    malformed input (wrong columns, NaN, negative radius, zero or overlapping monomers)."""
+    pos, r, info = _sand.read_xyz(_need_file(path, "aggregate file"))
     return Aggregate(pos, r, info)
 
 
@@ -187,7 +198,10 @@ def measure(aggregate, radius=None, orientations=256, area="exact", pixel_size=0
 
 def _source(x, name, material):
     if isinstance(x, (str, _os.PathLike)):
-        return _os.fspath(x)
+        x = _os.fspath(x)
+        if x.split(":", 1)[0] not in generator_methods():  # a file, not a spec like 'tpca:n=200'
+            _need_file(x, f"{name}: aggregate file")
+        return x
     pos, r, info = _positions(x, name)
     if r is None:
         r = material.radius
@@ -265,7 +279,7 @@ def sweep(study, out=None, jobs=1, fake=None, progress_interval=10.0, errors=Non
     errors  failed tasks are appended here as JSON lines (default: stderr only)
 
     Returns a dict: total, skipped, done, failed, seconds, results (the path)."""
-    study = _os.fspath(study)
+    study = _need_file(study, "study file")
     if out is None:
         out = _os.path.splitext(_os.path.basename(study))[0] + ".jsonl"
     f = -1.0 if fake is None else _positive(fake, "time", "fake", allow_zero=True)
@@ -314,7 +328,7 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     None -> NaN; each point's interval as <quantity>_lo and <quantity>_hi)."""
     if isinstance(results, (str, _os.PathLike)):
         results = [results]
-    files = [_os.fspath(r) for r in results]
+    files = [_need_file(r, "results file") for r in results]
     if model:
         parse_contact_model(model)
     j = _sand.analyse(files, model or "", _count(bins_per_decade, "bins_per_decade", 1), _count(min_bins, "min_bins", 2),

@@ -16,11 +16,47 @@ import tempfile as _tempfile
 
 import numpy as _np
 
+from . import _sand
+from ._files import need_file as _need_file
 from ._sand import recipe as _r
 
-read_table = _r.read_table
 write_table = _r.write_table
-log_grid_edges = _r.log_grid_edges
+
+
+def read_table(path):
+    """A 'sand-recipe-table 1' file as a dict (rows, cols, values, axes, tolerances); raises
+    FileNotFoundError if there is no such file, ValueError if it is malformed."""
+    return _r.read_table(_need_file(path, "recipe table"))
+
+
+def log_grid_edges(centres):
+    """The bin edges (numpy array, one more than the centres) of log-spaced bin centres [g]."""
+    c = _np.asarray(centres, dtype=float).ravel()
+    return _np.asarray(_r.log_grid_edges(c.tolist()), dtype=float)
+
+
+def _q(x, dimension, name):
+    """x in cgs: numbers and arrays pass through; a string, or a list of them, may carry a unit
+    ('1m/s', '1e-9g') as on the command line."""
+    if isinstance(x, str):
+        return _sand.parse_quantity(x, dimension, name)
+    if isinstance(x, (list, tuple)) and any(isinstance(e, str) for e in _np.ravel(_np.asarray(x, dtype=object))):
+        a = _np.asarray(x, dtype=object)
+        return _np.array([_q(e, dimension, name) for e in a.ravel()], dtype=float).reshape(a.shape)
+    return x
+
+
+def _inputs(m1, m2, phi1, phi2, v):
+    return (_q(m1, "mass", "m1"), _q(m2, "mass", "m2"), _q(phi1, "dimensionless", "phi1"),
+            _q(phi2, "dimensionless", "phi2"), _q(v, "velocity", "v"))
+
+
+def _scalar_shape(out, args):
+    """Scalar inputs give 0-d arrays (the compiled call returns shape (1,)), as numpy does."""
+    if all(_np.ndim(a) == 0 for a in args):
+        return {k: (_np.asarray(x).reshape(()) if _np.size(x) == 1 else x) for k, x in out.items()}
+    return out
+
 BRANCHES = _r.BRANCHES
 TABLE_NAMES = _r.TABLE_NAMES
 RecipeError = _r.RecipeError
@@ -69,6 +105,8 @@ def _material_spec(material, monomer_radius):
     """A material spec the compiled Recipe takes ('quartz', 'ice', a .toml path), writing a
     temporary TOML when the monomer radius is changed or a sand.Material is given."""
     from ._sand import Material
+    if isinstance(material, str) and material.endswith(".toml"):
+        _need_file(material, "material file")
     if isinstance(material, str) and monomer_radius is None:
         return material, None
     if isinstance(material, str):
@@ -81,7 +119,7 @@ def _material_spec(material, monomer_radius):
     else:
         raise ValueError(f"material: expected 'quartz', 'ice', a .toml path or a sand.Material, got {material!r}")
     if monomer_radius is not None:
-        r0 = float(monomer_radius)
+        r0 = float(_q(monomer_radius, "length", "monomer_radius"))
         if not _np.isfinite(r0) or r0 <= 0:
             raise ValueError(f"monomer_radius must be a finite radius > 0 cm, got {monomer_radius!r}")
         mat.radius = r0
@@ -142,17 +180,21 @@ class Recipe(_r.Recipe):
     def evaluate(self, m1, m2, phi1, phi2, v, below_monomer="error"):
         """The recipe for each collision (inputs broadcast like numpy): dict of arrays (see
         docs/recipe.md). below_monomer='monomer' evaluates a mass below one monomer as one
-        monomer and adds the key 'below_monomer' (True where a mass was raised)."""
+        monomer and adds the key 'below_monomer' (True where a mass was raised). Scalars in give
+        0-d arrays out; a string may carry a unit ('1e-9g', '3m/s')."""
+        args = _inputs(m1, m2, phi1, phi2, v)
+        m1, m2, phi1, phi2, v = args
         a, b, low = self._masses(m1, m2, below_monomer)
         out = super().evaluate(a, b, phi1, phi2, v)
         if low is not None:
             out["below_monomer"] = _np.broadcast_to(low, out["E"].shape).copy()
-        return out
+        return _scalar_shape(out, args)
 
     def bin_masses(self, m1, m2, phi1, phi2, v, edges, below_monomer="error"):
         """Mass [g] of each outcome in each bin between edges, shape (..., len(edges)-1).
         Memory is 8 bytes x collisions x bins (DustPy's 120 bins at 20 cells: 20 x 120^2 x 120
         x 8 = 276 MB): for whole disks use sand.dustpy's compact mapping instead."""
+        m1, m2, phi1, phi2, v = _inputs(m1, m2, phi1, phi2, v)
         a, b, low = self._masses(m1, m2, below_monomer)
         return super().bin_masses(a, b, phi1, phi2, v, _np.asarray(edges, dtype=float))
 
@@ -161,9 +203,9 @@ class Recipe(_r.Recipe):
         v scalar or (n, n) [cm/s]. A DustPy-shaped v (Nr, n, n) (with phi scalar, (n,) or
         (Nr, n)) gives K (Nr, n, n, n), branch and in_domain (Nr, n, n). below_monomer='monomer'
         evaluates bins below one monomer mass as monomers (their mass stays their own)."""
-        m_grid = _np.asarray(m_grid, dtype=float)
-        v = _np.asarray(v, dtype=float)
-        phi = _np.asarray(phi, dtype=float)
+        m_grid = _np.asarray(_q(m_grid, "mass", "m_grid"), dtype=float)
+        v = _np.asarray(_q(v, "velocity", "v"), dtype=float)
+        phi = _np.asarray(_q(phi, "dimensionless", "phi"), dtype=float)
         m_eval = m_grid
         if below_monomer == "monomer":
             m_eval = _np.maximum(m_grid, self.m0)
@@ -185,7 +227,7 @@ class Recipe(_r.Recipe):
         # evaluate at the raised masses, bin on the true grid (K[i, j] holds m_eval_i + m_eval_j;
         # rescale to m_i + m_j so the kernel keeps the pair's own mass)
         n = m_grid.size
-        edges = log_grid_edges(list(m_grid))
+        edges = log_grid_edges(m_grid)
         phi_b = _np.broadcast_to(phi, (n,)) if _np.ndim(phi) <= 1 else phi
         M1, M2 = _np.meshgrid(m_eval, m_eval, indexing="ij")
         P1, P2 = _np.meshgrid(phi_b, phi_b, indexing="ij")
@@ -213,6 +255,8 @@ class Recipe(_r.Recipe):
         monomers; the compiled in_domain never checks size), 'below_monomer' (a mass raised to
         one monomer), 'any' (any of these), plus 'in_domain' (the compiled flag) and 'branch'.
         Hit-and-stick uses no table: only 'size' and 'below_monomer' can be set there."""
+        args = _inputs(m1, m2, phi1, phi2, v)
+        m1, m2, phi1, phi2, v = args
         a, b, low = self._masses(m1, m2, below_monomer)
         out = super().evaluate(a, b, phi1, phi2, v)
         shape = out["E"].shape
@@ -245,7 +289,7 @@ class Recipe(_r.Recipe):
         f["any"] = anyf
         f["in_domain"] = out["in_domain"]
         f["branch"] = br
-        return f
+        return _scalar_shape(f, args)
 
     def validity_summary(self, flags, weights=None):
         """One line per axis: the share of collisions (or of `weights`, e.g. collision rates)
@@ -260,11 +304,17 @@ class Recipe(_r.Recipe):
 
     # --- sampling ----------------------------------------------------------------------------
 
+    def sample(self, m1, m2, phi1, phi2, v, seed=1):
+        """Fragments of one collision (scalars; a string may carry a unit): dict with monomers,
+        phi, component and branch."""
+        return super().sample(*_inputs(m1, m2, phi1, phi2, v), seed=seed)
+
     def sample_many(self, m1, m2, phi1, phi2, v, seed=1):
         """Fragments of many collisions in one call (inputs broadcast like numpy; collision k
         uses seed + k, so each is reproducible on its own). Returns a dict of flat arrays:
         collision (index into the flattened inputs), monomers, phi, component, and branch
         (one per collision). One compiled loop with the GIL released."""
+        m1, m2, phi1, phi2, v = _inputs(m1, m2, phi1, phi2, v)
         if hasattr(_r.Recipe, "sample_many"):
             return super().sample_many(m1, m2, phi1, phi2, v, int(seed))
         # a module built before the compiled sample_many: the same, one collision at a time

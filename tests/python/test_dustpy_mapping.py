@@ -328,7 +328,7 @@ def test_mass_ratio_selects_local_erosion_or_global_fragmentation(recipe):
     # local: the remnant M - m_ej sits in the two bins around it, the ejecta below M/4
     out = recipe.evaluate(m[i], m[j_loc], 0.15, 0.15, 300.0)
     M = m[i] + m[j_loc]
-    ej = out["ejected_mass"][0]
+    ej = float(out["ejected_mass"])
     k = int(np.searchsorted(m, M - ej) - 1)
     assert F_loc[k] + F_loc[k + 1] == pytest.approx(1 - ej / M, rel=1e-12)
     assert F_loc[k] * m[k + 1] / (F_loc[k + 1] * m[k]) == pytest.approx((m[k + 1] - (M - ej)) / ((M - ej) - m[k]))
@@ -340,7 +340,7 @@ def test_mass_ratio_selects_local_erosion_or_global_fragmentation(recipe):
     assert (F_glo > 1e-3).sum() > 3
     M = m[i] + m[j_glo]
     big = np.where(m > M / 4, F_glo, 0.0)
-    assert abs(np.log10((big * m).sum() / big.sum() / (out["M_G"][0] * M))) < 0.1
+    assert abs(np.log10((big * m).sum() / big.sum() / (float(out["M_G"]) * M))) < 0.1
 
 
 def test_force_q_gives_one_slope_for_every_pair(recipe):

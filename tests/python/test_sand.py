@@ -327,3 +327,42 @@ def test_help_reads_like_the_cli():
     for word in ("b_frac", "[0, 1)", "cm/s", "pd09", "seed", "GIL"):
         assert word in doc
     assert "[cm]" in sand.measure.__doc__ and "erg" in sand.model_energies.__doc__
+
+
+def test_recipe_scalars_give_scalars_and_strings_carry_units():
+    r = sand.recipe.Recipe()
+    out = r.evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)
+    assert out["E"].shape == () and out["branch"].shape == ()
+    arr = r.evaluate(np.full(3, 1000 * r.m0), 1000 * r.m0, 0.155, 0.155, 200.0)
+    assert arr["E"].shape == (3,)
+    # strings with units, as on the command line: the same collision
+    m = f"{1000 * r.m0!r}g"
+    u = r.evaluate(m, m, "0.155", 0.155, "2m/s")
+    assert float(u["E"]) == pytest.approx(float(out["E"]), rel=1e-12)
+    assert r.validity(m, m, 0.155, 0.155, "2m/s")["any"].shape == ()
+    assert r.sample(m, m, 0.155, 0.155, "2m/s", seed=3)["monomers"].sum() == 2000
+    assert sand.recipe.Recipe(monomer_radius="0.6um").m0 == pytest.approx(r.m0, rel=1e-12)
+    with pytest.raises(ValueError, match="v"):
+        r.evaluate(m, m, 0.155, 0.155, "2 furlongs")
+
+
+def test_log_grid_edges_is_an_array():
+    e = sand.recipe.log_grid_edges(np.logspace(-9, -6, 4))
+    assert isinstance(e, np.ndarray) and e.shape == (5,)
+    np.testing.assert_allclose(e[1:-1], np.sqrt(np.logspace(-9, -6, 4)[:-1] * np.logspace(-9, -6, 4)[1:]))
+
+
+def test_a_missing_file_raises_file_not_found(tmp_path):
+    gone = tmp_path / "gone"
+    calls = [lambda: sand.read_xyz(gone / "a.xyz"),
+             lambda: sand.Material.from_toml(str(gone / "m.toml")),
+             lambda: sand.analyse(gone / "r.jsonl"),
+             lambda: sand.sweep(gone / "s.toml", tmp_path / "o.jsonl"),
+             lambda: sand.collide(str(gone / "a.xyz"), "tpca:n=3"),
+             lambda: sand.recipe.read_table(gone / "t.csv"),
+             lambda: sand.recipe.Recipe(material=str(gone / "m.toml"))]
+    for call in calls:
+        with pytest.raises(FileNotFoundError, match="gone") as e:
+            call()
+        assert isinstance(e.value, sand.Error)  # what callers caught before still catches it
+        assert e.value.filename.startswith(str(gone))
