@@ -1,3 +1,6 @@
 # The option checks of the sand program (src/sand/cli/checks.cpp) are unit-tested in test_cli.
 target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/sand/cli/checks.cpp)
 target_link_libraries(test_cli PRIVATE CLI11::CLI11 fmt::fmt)
+# scripts/demo builds only the program (a stand-in cmake records what it is asked to build).
+add_test(NAME cli.demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_script.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.demo_script PROPERTIES LABELS "cli" TIMEOUT 30)
