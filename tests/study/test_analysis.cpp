@@ -317,7 +317,7 @@ TEST(Analyse, RefusesToMixModelsMaterialsVersionsAndFakeRecords) {
   EXPECT_EQ(a.per_b[0].unsettled, 1u);
 }
 
-TEST(Analyse, WritesRecipeTablesThatLoadAndCompareToThemselves) {
+TEST(Analyse, WritesRecipeTablesThatLoadBackAndCompareCellByCell) {
   std::vector<json> rs;
   int id = 0;
   for (double v : {100.0, 400.0})
@@ -326,22 +326,64 @@ TEST(Analyse, WritesRecipeTablesThatLoadAndCompareToThemselves) {
         rs.push_back(record(std::to_string(id++), b, 0, {{60, 0.2}, {30, 0.2}, {5, 0.5}, {3, 0.6}, {1, 1.0}, {1, 1.0}}, v, cls, phi));
   const Analysis a = analyse(rs, FitOptions{});
   const auto dir = (std::filesystem::temp_directory_path() / ("sand-study-tables-" + std::to_string(::getpid()))).string();
+  const std::string ref = dir + "-ref";
   std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(ref);
   const auto files = write_tables(a, dir, {{"study", "t"}});
   EXPECT_FALSE(files.empty());
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ratio_1/b_0.5/q.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/class_fluffy"));  // one mass ratio only
+
+  // Loads back: every b-averaged point's M_G in its own cell (row by energy, column by phi).
   const auto t = sand::recipe::read_table(dir + "/global_M_G.csv");
   ASSERT_EQ(t.n_rows(), 2u);
   ASSERT_EQ(t.n_cols(), 2u);
   EXPECT_DOUBLE_EQ(t.cols.values[0], 0.155);
   EXPECT_DOUBLE_EQ(t.cols.values[1], 0.251);
-  EXPECT_NEAR(t.at(0, 0), a.averaged[0].fit.M_G, 1e-15);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/ratio_1/b_0.5/q.csv"));
-  EXPECT_FALSE(std::filesystem::exists(dir + "/class_fluffy"));  // one mass ratio only
+  std::size_t checked = 0;
+  for (const auto& p : a.averaged) {
+    const auto near = [](const std::vector<double>& axis, double x) {
+      return static_cast<std::size_t>(std::min_element(axis.begin(), axis.end(), [x](double u, double w) {
+                                        return std::abs(std::log(u / x)) < std::abs(std::log(w / x));
+                                      }) - axis.begin());
+    };
+    const std::size_t i = near(t.rows.values, p.fit.e_over_n_ebr), j = near(t.cols.values, p.phi_axis);
+    EXPECT_NEAR(t.rows.values[i], p.fit.e_over_n_ebr, 1e-6 * p.fit.e_over_n_ebr);
+    EXPECT_NEAR(t.at(i, j), p.fit.M_G, 1e-15) << p.class_name << " v " << p.velocity;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4u);
+
+  // Compares against another set: a reference with one cell moved by +0.1 gives that cell's
+  // difference -0.1 and 0 everywhere else (against itself every difference is 0 by construction).
+  std::filesystem::copy(dir, ref, std::filesystem::copy_options::recursive);
+  auto moved = t;
+  moved.values[1 * moved.n_cols() + 0] += 0.1;  // second energy, phi 0.155
+  sand::recipe::write_table(ref + "/global_M_G.csv", moved);
   json cells;
-  const std::string report = compare_tables(dir, dir, cells);
-  ASSERT_FALSE(cells.empty());
-  for (const auto& c : cells) EXPECT_EQ(c["seed"], c["sand"]);
+  (void)compare_tables(dir, ref, cells);
+  std::size_t mg = 0, nonzero = 0;
+  for (const auto& c : cells) {
+    ASSERT_FALSE(c["sand"].is_null()) << c.dump();
+    if (c["difference"].is_null()) continue;  // log tables with a 0 cell
+    const double d = c["difference"].get<double>();
+    if (c["table"] != "global_M_G") {
+      EXPECT_EQ(d, 0.0) << c.dump();
+      continue;
+    }
+    ++mg;
+    if (c["energy"].get<double>() == moved.rows.values[1] && c["phi_ini"].get<double>() == 0.155) {
+      ++nonzero;
+      EXPECT_NEAR(d, -0.1, 1e-12);
+      EXPECT_NEAR(c["seed"].get<double>() - c["sand"].get<double>(), 0.1, 1e-12);
+    } else {
+      EXPECT_EQ(d, 0.0) << c.dump();
+    }
+  }
+  EXPECT_EQ(mg, 4u);
+  EXPECT_EQ(nonzero, 1u);
   std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(ref);
 }
 
 TEST(Analyse, TablesOverTheMassRatio) {
