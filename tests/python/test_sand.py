@@ -1,5 +1,6 @@
 """Tests of the `sand` Python package (ctest -L python, or:
 PYTHONPATH=build/python SAND_BINARY=build/sand /usr/bin/python3 -m pytest tests/python)."""
+import bisect
 import json
 import math
 import os
@@ -222,25 +223,39 @@ def test_progress_callback_errors_reach_the_caller():
 
 
 def test_the_engine_runs_without_the_gil():
-    box = {}
+    # Collisions back to back until 0.3 s were spent inside them, however fast the engine is
+    # (one fixed collision made the test fail once the engine got faster than its bounds).
+    calls, box = [], {}
 
     def run():
-        box["r"] = sand.collide("pca:n=40,seed=1", "pca:n=40,seed=2", v="0.5m/s", arrays=False)
+        while sum(b - a for a, b in calls) < 0.3 and len(calls) < 1000:
+            a = time.perf_counter()
+            box["r"] = sand.collide("pca:n=40,seed=1", "pca:n=40,seed=2", v="0.5m/s", arrays=False)
+            calls.append((a, time.perf_counter()))
 
+    # The main thread's tick rate with nothing else running, as a yardstick (a loaded machine
+    # stretches the 2 ms sleeps).
+    t0 = time.perf_counter()
+    for _ in range(50):
+        time.sleep(0.002)
+    period = (time.perf_counter() - t0) / 50
     t = threading.Thread(target=run)
-    ticks = 0
-    start = time.perf_counter()
+    ticks = []
     t.start()
     while t.is_alive():
         time.sleep(0.002)
-        ticks += 1
-    wall = time.perf_counter() - start
-    assert "r" in box
-    # The main thread kept running while the collision did. With the GIL held it would get no
-    # tick in until the engine returned (the progress hook runs no Python code without a
-    # callback); a loaded machine stretches the 2 ms sleeps, hence the loose bound.
-    assert wall > 0.2, wall
-    assert ticks >= 10, (ticks, wall)
+        ticks.append(time.perf_counter())
+    assert "r" in box and box["r"]["N1"] == 40
+    # The main thread's ticks that fell inside a call: with the GIL held there it could tick only
+    # in the wrapper's Python around the engine (about once a call); released, at its own rate.
+    starts = [a for a, _ in calls]
+    during = 0
+    for x in ticks:
+        k = bisect.bisect_right(starts, x) - 1
+        during += k >= 0 and x < calls[k][1]
+    inside = sum(b - a for a, b in calls)
+    expected = inside / period
+    assert during >= 10 and during >= 0.3 * expected, (during, expected, len(calls), inside, period)
 
 
 @pytest.mark.parametrize("kw,word", [
