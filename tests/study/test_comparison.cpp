@@ -103,6 +103,34 @@ TEST(FairComparison, ZFromTheIntervalTrivialCellsLeftOutAndTheBiasReported) {
   fs::remove_all(dir);
 }
 
+// A study that ran only some of the paper's energies still gets the paper's noise from all of its
+// rows (a scan of the fit set runs three of six local rows).
+TEST(FairComparison, PaperRoughnessUsesAllItsRowsWhenWeRanFewer) {
+  const fs::path dir = fs::temp_directory_path() / ("sand-fair-rows-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "ours");
+  fs::create_directories(dir / "seed");
+  const std::vector<double> e{0.01, 0.1, 1.0, 3.0, 10.0, 30.0}, phi{0.12};
+  std::vector<double> seed_g;
+  for (std::size_t i = 0; i < e.size(); ++i) seed_g.push_back(0.5 + (i % 2 ? 0.02 : -0.02));  // rough: +- 0.02
+  recipe::write_table((dir / "seed" / "global_M_G.csv").string(), table("M_G", e, phi, seed_g));
+  // Ours at every other row only, on the paper's values plus 0.01.
+  const std::vector<double> e_ours{0.01, 1.0, 10.0};
+  recipe::write_table((dir / "ours" / "global_M_G.csv").string(), table("M_G", e_ours, phi, {0.49, 0.49, 0.49}));
+  nlohmann::json cells;
+  const auto s = study::fair_comparison((dir / "ours").string(), (dir / "seed").string(), cells);
+  bool found = false;
+  for (const auto& x : s)
+    if (x.range == "all") {
+      found = true;
+      EXPECT_EQ(x.cells, 3u);
+      EXPECT_GT(x.s_seed, 0.02);  // 0.04 residuals scaled: ~0.033
+      EXPECT_TRUE(std::isfinite(x.chi2_per_cell));
+      EXPECT_DOUBLE_EQ(x.share_within_2, 1.0);
+    }
+  EXPECT_TRUE(found);
+  fs::remove_all(dir);
+}
+
 TEST(FairComparison, LogTablesUseTheirFloor) {
   EXPECT_DOUBLE_EQ(study::comparison_transform("global_M_r", 0.0), -3.0);
   EXPECT_DOUBLE_EQ(study::comparison_transform("global_M_r", 0.1), -1.0);

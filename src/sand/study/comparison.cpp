@@ -118,6 +118,12 @@ std::vector<FairSummary> fair_comparison(const std::string& dir, const std::stri
     std::vector<std::vector<double>> t_seed(C, std::vector<double>(R, NAN)), t_sand(C, std::vector<double>(R, NAN));
     std::vector<std::vector<double>> s_boot(C, std::vector<double>(R, NAN));
     std::vector<std::vector<char>> trivial(C, std::vector<char>(R, 0));
+    // The paper's roughness comes from all its cells (not only those we ran), but for its q = 0
+    // of "too weak to fit", which is a convention, not a value.
+    std::vector<std::vector<double>> t_paper(C, std::vector<double>(R, NAN));
+    for (std::size_t j = 0; j < C; ++j)
+      for (std::size_t i = 0; i < R; ++i)
+        if (!(name == "global_q" && ref.at(i, j) == 0.0)) t_paper[j][i] = comparison_transform(name, ref.at(i, j));
     for (std::size_t j = 0; j < C; ++j)
       for (std::size_t i = 0; i < R; ++i) {
         const double x = ref.rows.values[i], phi = ref.cols.values[j];
@@ -150,7 +156,7 @@ std::vector<FairSummary> fair_comparison(const std::string& dir, const std::stri
       return n ? std::sqrt(sum / n) : NAN;
     };
     const double all_seed = [&] {
-      const double lo = roughness(t_seed, false), hi = roughness(t_seed, true);
+      const double lo = roughness(t_paper, false), hi = roughness(t_paper, true);
       return std::isfinite(lo) && std::isfinite(hi) ? std::sqrt(0.5 * (lo * lo + hi * hi)) : std::isfinite(lo) ? lo : hi;
     }();
     const double all_sand = [&] {
@@ -172,8 +178,8 @@ std::vector<FairSummary> fair_comparison(const std::string& dir, const std::stri
           ++part.without_sand, ++all.without_sand;
           continue;
         }
-        double s_seed = roughness(t_seed, is_high), s_rough = roughness(t_sand, is_high);
-        if (!std::isfinite(s_seed)) s_seed = all_seed;
+        double s_seed = roughness(t_paper, is_high), s_rough = roughness(t_sand, is_high);
+        if (!std::isfinite(s_seed)) s_seed = std::isfinite(all_seed) ? all_seed : 0.0;
         if (!std::isfinite(s_rough)) s_rough = all_sand;
         const double s_sand = std::max(std::isfinite(s_boot[j][i]) ? s_boot[j][i] : 0.0, std::isfinite(s_rough) ? s_rough : 0.0);
         const double d = t_sand[j][i] - t_seed[j][i];
@@ -191,7 +197,7 @@ std::vector<FairSummary> fair_comparison(const std::string& dir, const std::stri
       const auto& idx = members[part->range];
       part->in_log = log_floor(name) > 0;
       part->cells = idx.size();
-      part->s_seed = part->range == "all" ? all_seed : roughness(t_seed, part->range == "high");
+      part->s_seed = part->range == "all" ? all_seed : roughness(t_paper, part->range == "high");
       if (idx.empty()) {
         part->chi2_per_cell = part->share_within_2 = part->bias = part->bias_se = part->rms = part->s_sand_median = NAN;
         out.push_back(*part);

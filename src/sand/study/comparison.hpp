@@ -13,8 +13,9 @@
 ///   s_seed = the seed table's roughness along energy,
 /// roughness = the RMS residual of each interior row from the linear interpolation (in log E)
 /// of its two neighbours, divided by sqrt(1 + a^2 + (1 - a)^2) (what white noise of standard
-/// deviation s gives), over the non-trivial cells of a table and energy range. Curvature of the
-/// true curve counts as roughness, so s_seed is an upper estimate of the seed's noise.
+/// deviation s gives), per table and energy range: for sand over its non-trivial cells, for the
+/// seed over all its cells but its q = 0 (a convention), whatever part of the grid we ran.
+/// Curvature of the true curve counts as roughness, so s_seed is an upper estimate of its noise.
 /// Reported per table and energy range (low / high: E >= 0.9 N E_br, >= 1.3 N E_roll,
 /// >= 3 N_mu E_br): cells, chi^2 per cell, the share with |z| < 2, the mean signed difference
 /// (a bias is not noise) with its standard error, the RMS difference.
