@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -290,20 +291,32 @@ TEST(Render, SameInputSameBytes) {
   EXPECT_EQ(file_bytes(p1), file_bytes(p2));
 }
 
-TEST(Render, ThousandSpheresWellUnderASecond) {
+// The renderer's cost, not the machine's load: this thread's CPU time, which a busy machine
+// does not stretch as it stretches the wall time (a wall-time bound failed under load).
+static double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+TEST(Render, ThousandSpheresTakeWellUnderASecondOfCpu) {
   const auto c = random_ball(1000, 14 * kA, 3);
   sr::RenderOptions o;
   o.draw_r_out = true;
   o.caption = "N = 1000";
   const std::string path = temp_png("speed");
+  const double c0 = thread_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   sr::render_png(c, kA, {}, o, path);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  RecordProperty("seconds_1000_spheres_800px", std::to_string(s));
+  const double cpu = thread_cpu_seconds() - c0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RecordProperty("cpu_seconds_1000_spheres_800px", std::to_string(cpu));
+  RecordProperty("wall_seconds_1000_spheres_800px", std::to_string(wall));
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  GTEST_SKIP() << "timing not checked in a sanitizer build (" << s << " s)";
+  GTEST_SKIP() << "timing not checked in a sanitizer build (" << cpu << " s)";
 #else
-  EXPECT_LT(s, 1.0);
+  EXPECT_GT(cpu, 0.0);
+  EXPECT_LT(cpu, 1.0) << "wall " << wall << " s";
 #endif
 }
 
