@@ -3,6 +3,11 @@
 # phi_sigma with the exact projected area and with the pixel method at several resolutions, mean
 # and spread over seeds, against the seed's values and the fits of Minato et al. 2006 (BPCA, BCCA)
 # and Tazaki 2021 (tunable PCA). The printed table is pasted in docs/aggregates.md.
+# Limits (a FAIL line each and exit 1): tree classes (tpca, pca, bcca, compact) have mean
+# coordination 2 (N-1)/N exactly, bam1 >= 3.9 and bam2 >= 5.8 (two and three contacts per new
+# monomer); compact's exact phi_sigma is within 0.01 of its target 0.25; pca and bcca within 10 %
+# of Minato's fits, tpca D_f = 2.0 and 2.5 within 15 % of Tazaki's (D_f = 1.5 is 40 % off the
+# fit: not checked); every pixel phi_sigma is below the exact one and rises as the pixels shrink.
 #
 #   validate/aggregates.sh                       # N = 1000, seeds 1..6 (a few minutes)
 #   N=300 SEEDS="1 2" validate/aggregates.sh     # quicker
@@ -100,6 +105,30 @@ for key, label, seed_phi, fit, fitname in rows:
     if not seed_phi or key == "compact": continue
     m = statistics.mean(j["phi_sigma"] for j in load(key, "exact"))
     print(f"  {label:24s} seed/exact = {seed_phi / m:.3f}  -> sigma overestimated by {((m / seed_phi)**(2/3) - 1) * 100:5.1f} %")
+fails = []
+fit_tolerance = {"pca": 0.10, "bcca": 0.10, "tpca20": 0.15, "tpca25": 0.15}
+for key, label, seed_phi, fit, fitname in rows:
+    ex = load(key, "exact")
+    phi = statistics.mean(j["phi_sigma"] for j in ex)
+    for j in ex:
+        c, n = j["coordination"], j["n"]
+        if key in ("bam1", "bam2"):
+            if c < {"bam1": 3.9, "bam2": 5.8}[key]:
+                fails.append(f"{label}: coordination {c:.3f} below {'3.9' if key == 'bam1' else '5.8'}")
+        elif abs(c - 2 * (n - 1) / n) > 1e-9:
+            fails.append(f"{label}: coordination {c:.6f}, a tree has 2 (N-1)/N = {2 * (n - 1) / n:.6f}")
+    if key == "compact" and abs(phi - 0.25) > 0.01:
+        fails.append(f"{label}: exact phi_sigma {phi:.4f} not within 0.01 of the target 0.25")
+    if fit and key in fit_tolerance and abs(phi / fit - 1) > fit_tolerance[key]:
+        fails.append(f"{label}: exact phi_sigma {phi:.4f} is {100 * (phi / fit - 1):+.1f} % off the {fitname} fit "
+                     f"{fit:.4f} (limit {100 * fit_tolerance[key]:.0f} %)")
+    pix = sorted((float(h), statistics.mean(j["phi_sigma"] for j in load(key, "pix" + h))) for h in pixels)
+    for h, p in pix:
+        if not p < phi:
+            fails.append(f"{label}: pixel phi_sigma {p:.4f} at h = {h} a not below the exact {phi:.4f}")
+    for (h1, p1), (h2, p2) in zip(pix, pix[1:]):
+        if not p1 > p2:
+            fails.append(f"{label}: pixel phi_sigma does not rise as the pixels shrink ({p1:.4f} at h = {h1}, {p2:.4f} at h = {h2})")
 print("Pixel side h [a] whose mean phi_sigma equals the seed's (linear interpolation in h):")
 for key, label, seed_phi, fit, fitname in rows:
     if not seed_phi or key == "compact": continue
@@ -108,4 +137,8 @@ for key, label, seed_phi, fit, fitname in rows:
     for (h1, p1), (h2, p2) in zip(pts, pts[1:]):
         if (p1 - seed_phi) * (p2 - seed_phi) <= 0 and p1 != p2: hit = h1 + (seed_phi - p1) * (h2 - h1) / (p2 - p1)
     print(f"  {label:24s} " + (f"h = {hit:.2f} a" if hit is not None else f"none in [{pts[0][0]}, {pts[-1][0]}] a (phi from {pts[-1][1]:.3f} to {pts[0][1]:.3f})"))
+for f in fails:
+    print("FAIL: " + f)
+print("limits: " + ("PASS" if not fails else f"FAIL ({len(fails)})"))
+sys.exit(1 if fails else 0)
 PYEOF
