@@ -32,6 +32,13 @@ sand_add_stage_tests(study sand::study)
 sand_add_stage_tests(recipe sand::recipe)
 sand_add_stage_tests(cli sand::core)
 
+# A test whose dependency was left out (MPI, Python, HDF5): registered all the same, reported by
+# ctest as skipped with the reason, so a green run cannot hide that it never ran.
+function(sand_skipped_test name labels reason)
+  add_test(NAME ${name} COMMAND sh -c "echo 'skipped: ${reason}'; exit 77")
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE 77)
+endfunction()
+
 # The fuzz targets, replayed briefly on their corpora (tests/fuzz/replay.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.cmake)
 

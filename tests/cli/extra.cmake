@@ -4,3 +4,7 @@ target_link_libraries(test_cli PRIVATE CLI11::CLI11 fmt::fmt)
 # scripts/demo builds only the program (a stand-in cmake records what it is asked to build).
 add_test(NAME cli.demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_script.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.demo_script PROPERTIES LABELS "cli" TIMEOUT 30)
+# Without MPI, pybind11 or HDF5 their tests are reported as skipped, with the reason.
+add_test(NAME cli.missing_deps_are_skipped
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/missing_deps.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
+set_tests_properties(cli.missing_deps_are_skipped PROPERTIES LABELS "cli" TIMEOUT 120)

@@ -8,4 +8,6 @@ if(SAND_ENABLE_PYTHON AND TARGET sand_recipe_python)
     TIMEOUT 120
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SAND_BINARY=$<TARGET_FILE:sand>;SAND_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # the module and the sand program are both in the default build (ctest does not build)
+else()
+  sand_skipped_test(recipe.pytest "recipe;python" "${SAND_PYTHON_SKIP_REASON}")
 endif()

@@ -12,6 +12,8 @@ if(SAND_ENABLE_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME study.mpi_sweep
            COMMAND bash ${_study_dir}/mpi_sweep.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
   set_tests_properties(study.mpi_sweep PROPERTIES LABELS "study;mpi" TIMEOUT 120)
+else()
+  sand_skipped_test(study.mpi_sweep "study;mpi" "${SAND_MPI_SKIP_REASON}")
 endif()
 
 add_test(NAME study.plots
