@@ -17,7 +17,10 @@ option(SAND_ENABLE_BENCHMARKS "Build the Google Benchmark programs in bench/" ON
 option(SAND_ENABLE_OPENMP "Use OpenMP threads in the engine" ON)
 option(SAND_ENABLE_MPI "Build the MPI sweep runner" ON)
 option(SAND_ENABLE_PYTHON "Build the Python module (pybind11)" ON)
-option(SAND_NATIVE "Optimise for this CPU (-march=native; measured +23-30% in the engine, docs/performance-engine.md)" ON)
+# Off by default: a -march=native binary can die with SIGILL on another CPU (a cluster's compute
+# nodes after a build on its login node), and its last digits differ between CPUs. Benchmarks
+# build with it on (bench/): the engine was 2.2x faster with it here (docs/performance-engine.md).
+option(SAND_NATIVE "Optimise for this CPU only (-march=native; for benchmarks, docs/performance-engine.md)" OFF)
 option(SAND_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(SAND_TSAN "Build with the thread sanitizer (clang with libomp; scripts/sanitize --tsan)" OFF)
 option(SAND_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; scripts/fuzz, build-fuzz)" OFF)

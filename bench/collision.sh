@@ -9,6 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sand=${SAND:-build/sand}
+source bench/native_note.sh && native_note "$sand"
 n=${N:-1000}
 rounds=${ROUNDS:-1}
 cores=$(nproc 2>/dev/null || echo 1)

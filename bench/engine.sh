@@ -16,7 +16,7 @@ build=${1:-build}
 rounds=${2:-5}
 cd "$(dirname "$0")/.."
 if [[ ! -x "$build/bench_engine" ]]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSAND_ENABLE_BENCHMARKS=ON >/dev/null
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSAND_ENABLE_BENCHMARKS=ON -DSAND_NATIVE=ON >/dev/null
   cmake --build "$build" --target bench_engine -j2 >/dev/null
 fi
 echo "load: $(uptime)"

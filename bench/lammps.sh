@@ -15,6 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sand=${SAND:-build/sand}
+source bench/native_note.sh && native_note "$sand"
 steps=${STEPS:-20000}
 n=${N:-1000}
 cores=${CORES:-1 2}

@@ -9,6 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sand=${SAND:-build/sand}
+source bench/native_note.sh && native_note "$sand"
 n=${N:-50000}
 v=${V:-1m/s}
 threads=${THREADS:-2}

@@ -9,6 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sand=${SAND:-build/sand}
+source bench/native_note.sh && native_note "$sand"
 ns=${NS:-1000 10000 100000}
 steps=${STEPS:-2000}
 threads=${THREADS:-1 2}

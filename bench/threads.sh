@@ -15,6 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sand=${SAND:-build/sand}
+source bench/native_note.sh && native_note "$sand"
 ns=${NS:-1000 50000}
 steps=${STEPS:-4000}
 rounds=${ROUNDS:-3}

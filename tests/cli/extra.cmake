@@ -8,3 +8,7 @@ set_tests_properties(cli.demo_script PROPERTIES LABELS "cli" TIMEOUT 30)
 add_test(NAME cli.missing_deps_are_skipped
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/missing_deps.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
 set_tests_properties(cli.missing_deps_are_skipped PROPERTIES LABELS "cli" TIMEOUT 120)
+# The default build is portable (no -march=native); SAND_NATIVE=ON is for benchmarks.
+add_test(NAME cli.portable_by_default
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/portable_default.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND})
+set_tests_properties(cli.portable_by_default PROPERTIES LABELS "cli" TIMEOUT 120)
