@@ -36,7 +36,9 @@ for f in global-quantities local-quantities distro-baver remnant; do
   [ "$size" -gt 20000 ] || fail "$p is only $size bytes"
   grep -q "^out/$f.png: .*our .*seed" summary.txt || { cat summary.txt; fail "no summary line for $f.png"; }
 done
-[ "$(wc -l < summary.txt)" -eq 4 ] || { cat summary.txt; fail "summary is not 4 lines"; }
+# zscores.png (the fair comparison) is the fifth line: written, or said why not.
+grep -q "^out/zscores.png: " summary.txt || { cat summary.txt; fail "no summary line for zscores.png"; }
+[ "$(wc -l < summary.txt)" -eq 5 ] || { cat summary.txt; fail "summary is not 5 lines"; }
 
 # bad input: exit 1, one line on stderr, nothing on stdout
 check_error() {
