@@ -67,7 +67,7 @@ def test_material_from_toml_and_validation(tmp_path):
 def test_contact_models():
     models = sand.contact_models()
     names = [m["name"] for m in models]
-    assert set(names) == {"jkr", "first-contact", "first-contact-every", "break-scaled"}
+    assert set(names) == {"jkr", "first-contact", "first-contact-every", "break-scaled", "break-cost"}
     assert all(m["summary"] for m in models)
     assert [m["name"] for m in models if m["default"]] == [sand.parse_contact_model("pd09")]
     for n in names:
