@@ -61,12 +61,14 @@ BRANCHES = _r.BRANCHES
 TABLE_NAMES = _r.TABLE_NAMES
 RecipeError = _r.RecipeError
 
-#: Table sets shipped with sand, by name: the seed's printed tables and sand's own N = 1000 ones.
-TABLE_SETS = {"seed": "", "sand-n1000": "sand-n1000"}
+#: Table sets shipped with sand, by name: the seed's printed tables, sand's own N = 1000 ones (the
+#: first pass) and sand's with the paper's classes (docs/reproduction.md).
+TABLE_SETS = {"seed": "", "sand-n1000": "sand-n1000", "sand-classes": "sand-classes"}
 
-#: Monomers in the larger aggregate of the collisions behind each shipped table set (both are
-#: 1000-monomer studies); used by validity() for the size axis.
-TABLE_SIZES = {"seed": 1000, "sand-n1000": 1000}
+#: Monomers in the larger aggregate of the collisions behind each shipped table set; used by
+#: validity() for the size axis. sand-classes: 200-monomer pairs in the global branch (its
+#: local targets have 1000).
+TABLE_SIZES = {"seed": 1000, "sand-n1000": 1000, "sand-classes": 200}
 
 
 def _seed_dir():
@@ -83,8 +85,9 @@ def _seed_dir():
 
 
 def table_dir(tables=None):
-    """The folder of a table set: None or 'seed' -> the seed's tables, 'sand-n1000' -> sand's
-    own (data/recipe/sand-n1000), anything else must be a folder holding the seven tables.
+    """The folder of a table set: None or 'seed' -> the seed's tables, 'sand-n1000' or
+    'sand-classes' -> sand's own (data/recipe/<name>), anything else must be a folder holding the
+    seven tables.
     Raises ValueError naming the problem."""
     if tables is None or tables == "" or tables == "seed":
         return _seed_dir()

@@ -26,6 +26,12 @@ def test_tables_by_name():
     assert table_dir(own.tables_dir) == own.tables_dir  # a folder works too
     with pytest.raises(ValueError, match="neither a shipped set"):
         Recipe(tables="sand-n9999")
+    # The tables with the paper's classes: another set, from 200-monomer pairs.
+    classes = Recipe(tables="sand-classes")
+    assert os.path.basename(classes.tables_dir) == "sand-classes"
+    assert classes.size_monomers == 200
+    c = classes.evaluate(200 * classes.m0, 200 * classes.m0, 0.155, 0.155, 400.0)
+    assert c["branch"] == 2 and c["q"] != a["q"] and c["q"] != b["q"]
 
 
 def test_validity_flags_size_extrapolation(r):
