@@ -30,5 +30,5 @@ set_tests_properties(study.shipped_recipe_n1000 PROPERTIES LABELS "study" TIMEOU
 # The second reproduction (issue 22): the paper's classes, 1296 + 144 collisions.
 add_test(NAME study.shipped_recipe_classes
          COMMAND bash ${_study_dir}/shipped_recipe.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR} classes
-                 seed-global-classes seed-local-classes 1296)
+                 seed-global-classes.share-0-of-2,seed-global-classes.share-1-of-2 seed-local-classes 1296)
 set_tests_properties(study.shipped_recipe_classes PROPERTIES LABELS "study" TIMEOUT 180)

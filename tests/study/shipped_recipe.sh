@@ -4,7 +4,8 @@
 # version line; they load in `sand recipe`; the committed results parse with the expected counts.
 # Usage: shipped_recipe.sh SAND SOURCE_DIR [NAME GLOBAL LOCAL MIN_GLOBAL_COLLISIONS]
 #   (default: n1000 seed-global-n1000 seed-local-n1000 216): data/recipe/sand-NAME against
-#   data/studies/results/GLOBAL.jsonl and LOCAL.jsonl.
+#   data/studies/results/GLOBAL.jsonl and LOCAL.jsonl; GLOBAL may be several stems joined by
+#   commas (a study committed in shares, each file under the repository's size limit).
 set -euo pipefail
 SAND=$1
 SRC=$2
@@ -14,11 +15,15 @@ LOCAL=${5:-seed-local-n1000}
 MIN_GLOBAL=${6:-216}
 DIR=$(mktemp -d)
 trap 'rm -rf "$DIR"' EXIT
+RES="$SRC/data/studies/results"
+IFS=, read -r -a GLOBAL_STEMS <<< "$GLOBAL"
+GLOBAL_FILES=()
+for g in "${GLOBAL_STEMS[@]}"; do GLOBAL_FILES+=("$RES/$g.jsonl"); done
 SHIPPED="$SRC/data/recipe/sand-$NAME"
 RES="$SRC/data/studies/results"
 [[ -d "$SHIPPED" ]] || { echo "FAIL: $SHIPPED missing"; exit 1; }
 # The committed results parse (sand analyse reads every line) and hold what the docs say.
-"$SAND" analyse "$RES/$GLOBAL.jsonl" --json > "$DIR/g.json"
+"$SAND" analyse "${GLOBAL_FILES[@]}" --json > "$DIR/g.json"
 "$SAND" analyse "$RES/$LOCAL.jsonl" --json > "$DIR/l.json"
 /usr/bin/python3 - "$DIR/g.json" "$DIR/l.json" "$MIN_GLOBAL" <<'PY'
 import json, sys
@@ -31,7 +36,7 @@ assert all(p["orientations_min"] == 6 for p in l["points"])
 assert g["model"] == l["model"] == "first-contact-every", (g["model"], l["model"])
 PY
 ANALYSE_OPTIONS=$(cat "$SHIPPED/analyse-options" 2>/dev/null || true) \
-  SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "$RES/$GLOBAL.jsonl" "$RES/$LOCAL.jsonl" > /dev/null
+  SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "${GLOBAL_FILES[@]}" "$RES/$LOCAL.jsonl" > /dev/null
 n=0
 while IFS= read -r f; do
   rel=${f#"$SHIPPED"/}
