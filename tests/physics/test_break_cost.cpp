@@ -50,3 +50,15 @@ TEST(BreakCost, PairSticksBelowEbrAndABreakCostsItsShare) {
   const double e_break = 1.5426 * d.F_c * d.delta_c + beta * (d.E_br - 1.5426 * d.F_c * d.delta_c);
   EXPECT_NEAR(pair_separation_energy(q, ContactModel::break_cost, 0.1, {beta, true}) / e_break, 1.0, 0.02);
 }
+
+TEST(BreakCost, CommandLineParametersGoWithTheFamilyAlone) {
+  const BreakCost p = break_cost_from_options(ContactModel::break_cost, 0.3, "once", "");
+  EXPECT_EQ(p.beta, 0.3);
+  EXPECT_FALSE(p.every);
+  EXPECT_TRUE(break_cost_from_options(ContactModel::break_cost, 0.3, "", "").every);
+  EXPECT_THROW((void)break_cost_from_options(ContactModel::break_cost, -1, "", ""), Error);   // beta missing
+  EXPECT_THROW((void)break_cost_from_options(ContactModel::jkr, 0.3, "", ""), Error);         // with another model
+  EXPECT_THROW((void)break_cost_from_options(ContactModel::jkr, -1, "once", ""), Error);
+  EXPECT_THROW((void)break_cost_from_options(ContactModel::break_cost, 1.5, "", ""), Error);  // out of [0, 1]
+  EXPECT_NO_THROW((void)break_cost_from_options(ContactModel::first_contact_every, -1, "", ""));
+}

@@ -48,11 +48,7 @@ void run(const ValidateArgs& a) {
   if (a.threads < 1) throw Error(fmt::format("validate: --threads must be >= 1, got {}", a.threads));
   opt.dt_fraction = a.dt_fraction;
   opt.model = physics::parse_contact_model(a.model, "validate --model");
-  const bool family = opt.model == physics::ContactModel::break_cost;
-  if (!family && (a.break_cost >= 0 || !a.first_contact.empty()))
-    throw Error("validate: --break-cost and --first-contact go with --model break-cost");
-  if (family && a.break_cost < 0) throw Error("validate: --model break-cost needs --break-cost BETA (in [0, 1])");
-  if (family) opt.break_cost = {a.break_cost, a.first_contact != "once"};
+  opt.break_cost = physics::break_cost_from_options(opt.model, a.break_cost, a.first_contact, "validate: ");
   opt.threads = a.threads;
   opt.seed = a.seed;
   opt.energy_steps = a.energy_steps;

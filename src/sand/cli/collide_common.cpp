@@ -53,11 +53,7 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
   if (!o.dt.empty()) require_positive(spec.engine.dt, "--dt", o.dt);
   spec.engine.dt_fraction = o.dt_fraction;
   spec.engine.model = physics::resolve_contact_model(o.model, spec.material, "--model");
-  const bool family = spec.engine.model == physics::ContactModel::break_cost;
-  if (!family && (o.break_cost >= 0 || !o.first_contact.empty()))
-    throw Error("--break-cost and --first-contact go with --model break-cost");
-  if (family && o.break_cost < 0) throw Error("--model break-cost needs --break-cost BETA (in [0, 1])");
-  if (family) spec.engine.break_cost = {o.break_cost, o.first_contact != "once"};
+  spec.engine.break_cost = physics::break_cost_from_options(spec.engine.model, o.break_cost, o.first_contact, "");
   spec.engine.viscoelastic_tvis = o.tvis;
   spec.max_sim_time = o.max_time.empty() ? 0.0 : units::parse(o.max_time, units::Dimension::time, "--max-time");
   if (!o.max_time.empty()) require_positive(spec.max_sim_time, "--max-time", o.max_time);

@@ -61,6 +61,18 @@ void check_break_cost(const BreakCost& p, std::string_view where) {
     throw Error(fmt::format("{}: the break cost beta must be in [0, 1], got {}", where, p.beta));
 }
 
+BreakCost break_cost_from_options(ContactModel model, double beta, std::string_view first_contact,
+                                  std::string_view where) {
+  const bool family = model == ContactModel::break_cost;
+  if (!family && (beta >= 0 || !first_contact.empty()))
+    throw Error(fmt::format("{}--break-cost and --first-contact go with --model break-cost", where));
+  if (!family) return {};
+  if (beta < 0) throw Error(fmt::format("{}--model break-cost needs --break-cost BETA (in [0, 1])", where));
+  const BreakCost p{beta, first_contact != "once"};
+  check_break_cost(p, std::string(where) + "--break-cost");
+  return p;
+}
+
 std::string describe(ContactModel model, const BreakCost& p) {
   if (model != ContactModel::break_cost) return std::string(name(model));
   return fmt::format("break-cost beta={:g} {}", p.beta, p.every ? "every" : "once");

@@ -41,6 +41,11 @@ struct BreakCost {
 };
 /// Throws sand::Error naming `where` unless beta is finite and in [0, 1].
 void check_break_cost(const BreakCost& p, std::string_view where);
+/// The family's parameters as a command line gives them: `beta` < 0 means not given, `first_contact`
+/// is "" (every), "every" or "once". Throws sand::Error (prefixed with `where`) when they are given
+/// with another model, or when break-cost lacks its beta.
+[[nodiscard]] BreakCost break_cost_from_options(ContactModel model, double beta, std::string_view first_contact,
+                                                std::string_view where);
 /// "break-cost beta=0.2 every" for the family, the preset's name otherwise.
 [[nodiscard]] std::string describe(ContactModel model, const BreakCost& p);
 

@@ -320,7 +320,7 @@ namespace {
 void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<const Collision*>>>& strata,
                      const FitOptions& o, std::uint64_t seed) {
   Rng rng(seed);
-  std::map<std::string, std::vector<double>> draws;
+  std::map<std::string, std::vector<double>> replicate_values;  // quantity -> its value in each replicate
   p.interval_complete = true;
   for (const auto& [w, list] : strata) p.interval_complete = p.interval_complete && list.size() > 1;
   // Several aggregate realisations: a realisation's aggregates are the same at every b, so its
@@ -347,7 +347,6 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
   std::vector<const Collision*> cs;
   std::vector<double> ws;
   std::vector<int> drawn;
-  std::vector<const Collision*> in_stratum;
   for (int r = 0; r < o.bootstrap; ++r) {
     cs.clear();
     ws.clear();
@@ -356,17 +355,11 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
       drawn.clear();
       for (std::size_t i = 0; i + 1 < n; ++i) drawn.push_back(units[rng.below(n)]);
       for (std::size_t s = 0; s < strata.size(); ++s) {
-        in_stratum.clear();
         for (int u : drawn) {
           const auto& list = by_realisation[s].at(u);
           const std::size_t m = list.size(), picks = m > 1 ? m - 1 : 1;
-          for (std::size_t i = 0; i < picks; ++i) in_stratum.push_back(m > 1 ? list[rng.below(m)] : list.front());
-        }
-        std::size_t pos = 0;
-        for (int u : drawn) {
-          const std::size_t m = by_realisation[s].at(u).size(), picks = m > 1 ? m - 1 : 1;
-          for (std::size_t i = 0; i < picks; ++i, ++pos) {
-            const Collision* c = in_stratum[pos];
+          for (std::size_t i = 0; i < picks; ++i) {
+            const Collision* c = m > 1 ? list[rng.below(m)] : list.front();
             if (o.drops_misses(p.mass_ratio) && c->miss) continue;
             cs.push_back(c);
             // Each drawn realisation carries the same weight at b, whatever its orientation count.
@@ -395,12 +388,12 @@ void bootstrap_point(Point& p, const std::vector<std::pair<double, std::vector<c
     const Fit f = fit_weighted(cs, ws, o);
     for (const char* q : kIntervalQuantities) {
       const double v = fit_quantity(f, q);
-      if (std::isfinite(v)) draws[q].push_back(v);
+      if (std::isfinite(v)) replicate_values[q].push_back(v);
     }
   }
   p.bootstrap_replicates = o.bootstrap;
   const double tail = 0.5 * (1.0 - o.interval_level);
-  for (auto& entry : draws) {
+  for (auto& entry : replicate_values) {
     std::vector<double>& v = entry.second;  // a named reference: clang 14 cannot capture bindings
     std::sort(v.begin(), v.end());
     // Linear interpolation between order statistics (the "type 7" quantile).
