@@ -788,7 +788,7 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
   const std::string study = prov.value("study", std::string("?"));
   double local_ratio = -1;
   for (const auto& [r, pts] : by_ratio)
-    if (r < 0.1 && (local_ratio < 0 || r < local_ratio)) local_ratio = r;
+    if (r < FitOptions::kLocalMassRatio && (local_ratio < 0 || r < local_ratio)) local_ratio = r;
   auto emit = [&](recipe::Table t, const std::string& path, const std::string& branch, double ratio,
                   const std::string& bdesc) {
     t.set_meta("branch", branch);
@@ -806,7 +806,7 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
   std::string note;
   for (const auto& [r, pts] : by_ratio) {
     const std::string rdir = fmt::format("{}/ratio_{:g}", dir, r);
-    const std::string branch = r > 0.1 ? "global" : "local";
+    const std::string branch = r > FitOptions::kLocalMassRatio ? "global" : "local";
     for (const auto& qd : recipe::kQuantities) {
       auto t = build_table(pts, qd, note);
       if (!t) continue;
@@ -851,7 +851,7 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
     for (const auto& qd : recipe::kQuantities) {
       auto t = build_table(pts, qd, note);
       if (!t) continue;
-      emit(*t, fmt::format("{}/{}.csv", bdir, qd.name), rb.first > 0.1 ? "global" : "local", rb.first,
+      emit(*t, fmt::format("{}/{}.csv", bdir, qd.name), rb.first > FitOptions::kLocalMassRatio ? "global" : "local", rb.first,
            fmt::format("b/b_max = {:g} (orientation average only)", rb.second));
     }
   }

@@ -39,6 +39,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sand/core/scaling.hpp"
 #include "sand/recipe/quantities.hpp"
 
 namespace sand::study {
@@ -132,7 +133,7 @@ struct FitOptions {
   bool phi_of_hits_only = true;
   /// Below this mass ratio m_p/m_t a point belongs to the local branch (seed: "monomers onto
   /// aggregates of 1000 grains" against equal masses).
-  static constexpr double kLocalMassRatio = 0.1;
+  static constexpr double kLocalMassRatio = sand::kLocalMassRatio;  // core/scaling.hpp, as the recipe
   /// Records of one contact model only ("" = the results must hold a single model).
   std::string model;
   /// Accept records written by different program versions (default: refused).
