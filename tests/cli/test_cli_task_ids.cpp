@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -14,20 +14,18 @@
 
 namespace {
 
-/// index -> id of the tasks `sand sweep STUDY --list` prints.
-std::map<std::size_t, std::string> listed(const std::string& study) {
+/// The ids of the tasks `sand sweep STUDY --list` prints.
+std::set<std::string> listed(const std::string& study) {
   const auto r = sand_test::run_sand("sweep " + std::string(SAND_SOURCE_DIR) + "/" + study + " --list", 120, "2>/dev/null");
   EXPECT_EQ(r.code, 0) << study;
-  std::map<std::size_t, std::string> ids;
+  std::set<std::string> ids;
   std::istringstream in(r.out);
-  for (std::string line; std::getline(in, line);) {
-    const auto j = nlohmann::json::parse(line);
-    ids[j.at("index").get<std::size_t>()] = j.at("id").get<std::string>();
-  }
+  for (std::string line; std::getline(in, line);) ids.insert(nlohmann::json::parse(line).at("id").get<std::string>());
   return ids;
 }
 
-/// Every record of a committed results file: its task's id is the listed id at its index.
+/// Every record of a committed results file: its task's id is one the list gives (an id depends
+/// on the task's values, not its position, so a study that gained a velocity keeps the others').
 void expect_same_ids(const std::string& study, const std::string& results) {
   const auto ids = listed(study);
   ASSERT_FALSE(ids.empty()) << study;
@@ -37,9 +35,8 @@ void expect_same_ids(const std::string& study, const std::string& results) {
   for (std::string line; std::getline(in, line);) {
     if (line.empty()) continue;
     const auto task = nlohmann::json::parse(line).at("task");
-    const auto it = ids.find(task.at("index").get<std::size_t>());
-    ASSERT_NE(it, ids.end()) << results << ": index " << task.at("index");
-    EXPECT_EQ(it->second, task.at("id").get<std::string>()) << results << ": index " << task.at("index");
+    EXPECT_TRUE(ids.count(task.at("id").get<std::string>())) << results << ": task " << task.at("index") << ", id "
+                                                             << task.at("id");
     ++n;
   }
   EXPECT_GT(n, 100) << results;
@@ -52,6 +49,8 @@ TEST(CliTaskIds, ListReproducesTheCommittedIds) {
                   "data/studies/results/seed-local-classes-beta1-every.jsonl");
   // a model axis
   expect_same_ids("data/studies/calibration-n1000.toml", "data/studies/results/calibration-n1000.jsonl");
+  // a study that gained velocities after its first results (the ids are not positions)
+  expect_same_ids("data/studies/quartz-growth-pd09.toml", "data/studies/results/quartz-growth-pd09.jsonl");
 }
 
 }  // namespace
