@@ -1,0 +1,51 @@
+"""The statistics of scripts/mass_ratio_ends.py (the comparison of the mass-ratio axis's ends with
+the reproduction's studies): z per cell and the summary that tells agreement from a bias."""
+import importlib.util
+import math
+import os
+
+SOURCE = os.environ.get("SAND_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(SOURCE, "scripts", name + ".py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def point(value, lo, hi):
+    return {"M_G": value, "interval": {"M_G": [lo, hi]}}
+
+
+def test_z_is_the_difference_over_the_half_widths_in_quadrature():
+    ends = load("mass_ratio_ends")
+    # half-widths 0.3 and 0.4: combined 0.5; difference 0.25 -> z = 0.5
+    assert math.isclose(ends.z_score(point(1.25, 0.95, 1.55), point(1.0, 0.6, 1.4), "M_G"), 0.5)
+    assert math.isclose(ends.z_score(point(1.0, 0.6, 1.4), point(1.25, 0.95, 1.55), "M_G"), -0.5)
+
+
+def test_equal_values_without_spread_agree_and_unequal_ones_do_not():
+    ends = load("mass_ratio_ends")
+    assert ends.z_score(point(1.0, 1.0, 1.0), point(1.0, 1.0, 1.0), "M_G") == 0.0
+    assert ends.z_score(point(1.0, 1.0, 1.0), point(0.5, 0.5, 0.5), "M_G") == math.inf
+    assert math.isnan(ends.z_score({"M_G": float("nan")}, point(1.0, 0.9, 1.1), "M_G"))
+
+
+def test_a_bias_shows_in_the_mean_z_and_the_share_within_one():
+    ends = load("mass_ratio_ends")
+    ref = {("c", v): point(1.0, 0.9, 1.1) for v in range(10)}
+    same = {("c", v): point(1.0 + (0.01 if v % 2 else -0.01), 0.9, 1.1) for v in range(10)}
+    shifted = {("c", v): point(1.3, 1.2, 1.4) for v in range(10)}
+    rows, s = ends.compare(same, ref, ["M_G"])
+    assert len(rows) == 10 and s["M_G"]["within_1"] == 10 and abs(s["M_G"]["mean_z"]) < 1e-9
+    rows, s = ends.compare(shifted, ref, ["M_G"])
+    assert s["M_G"]["within_1"] == 0 and s["M_G"]["mean_z"] > 2
+    # only the keys on both sides are compared
+    rows, _ = ends.compare({("c", 0): point(1, 1, 1), ("d", 0): point(1, 1, 1)}, {("c", 0): point(1, 1, 1)}, ["M_G"])
+    assert [k for k, _ in rows] == [("c", 0)]
+
+
+def test_json_gets_no_nan():
+    ends = load("mass_ratio_ends")
+    assert ends.finite_or_none({"a": [1.0, float("nan")], "b": float("inf")}) == {"a": [1.0, None], "b": None}
