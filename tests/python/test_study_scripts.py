@@ -49,3 +49,41 @@ def test_a_bias_shows_in_the_mean_z_and_the_share_within_one():
 def test_json_gets_no_nan():
     ends = load("mass_ratio_ends")
     assert ends.finite_or_none({"a": [1.0, float("nan")], "b": float("inf")}) == {"a": [1.0, None], "b": None}
+
+
+def synthetic_points(depends_on):
+    """Two ratio slices whose outcome is a function of one normalised energy only."""
+    pts = []
+    for r in (0.25, 1.0):
+        for k in range(8):
+            x_mu = 0.5 * 2.0 ** k
+            x_n = x_mu * r / (1 + r) ** 2
+            x = x_mu if depends_on == "mu" else x_n
+            q = math.log(x)
+            pts.append({"class": "c", "mass_ratio": r, "E_over_Nmu_Ebr": x_mu, "E_over_N_Ebr": x_n,
+                        "M_r": q, "interval": {"M_r": [q - 0.1, q + 0.1]}})
+    return pts
+
+
+def test_the_normalisation_the_outcome_depends_on_collapses_the_slices():
+    sm = load("mass_ratio_smoothness")
+    for depends_on, good, bad in (("mu", "E/(N_mu E_br)", "E/(N E_br)"), ("n", "E/(N E_br)", "E/(N_mu E_br)")):
+        res = sm.smoothness(synthetic_points(depends_on), quantities=["M_r"])["M_r"]
+        (cls, r1, r2, g), = res[good]
+        (_, _, _, b), = res[bad]
+        assert (cls, r1, r2) == ("c", 0.25, 1.0)
+        assert g[0] < 1e-12 and g[1] < 1e-12, g
+        # E/(N E_br) = E/(N_mu E_br) r / (1 + r)^2: 1/4 at r = 1, 0.16 at r = 1/4, so at one energy
+        # of the wrong reading the slices differ by ln(0.25 / 0.16) (Q = ln x is exact under the
+        # log interpolation); chi2 = that^2 / (0.1^2 + 0.1^2)
+        jump = math.log(0.25 / 0.16)
+        assert math.isclose(b[1], jump, rel_tol=1e-9), b
+        assert math.isclose(b[0], jump ** 2 / 0.02, rel_tol=1e-9), b
+
+
+def test_slices_that_do_not_overlap_are_not_compared():
+    sm = load("mass_ratio_smoothness")
+    c1 = [(1.0, 0.0, 0.1), (2.0, 0.0, 0.1)]
+    c2 = [(3.0, 0.0, 0.1), (4.0, 0.0, 0.1)]
+    assert sm.pair_chi2(c1, c2) is None
+    assert math.isclose(sm.interp([1.0, 4.0], [0.0, 2.0], 2.0), 1.0)  # linear in log x
