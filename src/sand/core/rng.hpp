@@ -7,11 +7,23 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <string_view>
 
 #include "sand/core/vec3.hpp"
 #include "sand/core/quaternion.hpp"
 
 namespace sand {
+
+/// 64-bit FNV-1a of a byte string: the study's task ids, and seeds derived from a name (a
+/// class, a bootstrap point).
+[[nodiscard]] inline std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
 
 class Rng {
  public:

@@ -107,19 +107,6 @@ std::uint64_t string_seed(std::uint64_t seed, const std::string& s) { return Rng
 /// Round-trip text of a double, for ids and canonical keys.
 std::string num(double x) { return nlohmann::json(x).dump(); }
 
-}  // namespace
-
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-namespace {
-
 // The keys of the first studies' ids: always hashed. Anything added since joins an id only when
 // it differs from its default, so that the ids of the committed results (resumed by id) stay.
 constexpr std::array<std::string_view, 7> kFirstMaterialKeys{

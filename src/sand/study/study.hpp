@@ -92,9 +92,6 @@ struct Task {
 /// The deterministic share I of K (job arrays): tasks with index % K == I, in order.
 [[nodiscard]] std::vector<Task> share(const std::vector<Task>& tasks, std::size_t index, std::size_t count);
 
-/// 64-bit FNV-1a of a byte string.
-[[nodiscard]] std::uint64_t fnv1a64(std::string_view bytes);
-
 /// Canonical JSON of a collision spec: everything that determines the outcome (the engine's
 /// options from their table, physics/engine_options.hpp; every material input; the aggregate
 /// sources). What the first studies hashed is always in it; anything added since only when it
