@@ -19,8 +19,8 @@ set_target_properties(sand_python PROPERTIES
   OUTPUT_NAME _sand
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/sand)
 target_include_directories(sand_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sand_python PRIVATE sand::study sand::collision sand::aggregate sand::physics sand::recipe
-                                          sand::core)
+target_link_libraries(sand_python PRIVATE sand::analysis sand::study sand::collision sand::aggregate sand::physics
+                                          sand::recipe sand::core)
 
 # The pure-Python part, copied next to the module (configure_file re-copies an edited file).
 file(GLOB _sand_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.py)

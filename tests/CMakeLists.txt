@@ -28,7 +28,8 @@ gtest_discover_tests(test_physics_bitwise DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 sand_add_stage_tests(aggregate sand::aggregate)
 sand_add_stage_tests(render sand::render)
 sand_add_stage_tests(collision sand::collision)
-sand_add_stage_tests(study sand::study)
+sand_add_stage_tests(study sand::study sand::analysis)
+sand_add_stage_tests(analysis sand::analysis)
 sand_add_stage_tests(recipe sand::recipe)
 sand_add_stage_tests(cli sand::core)
 
@@ -44,7 +45,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.cmake)
 
 # Tests that are not GoogleTest programs (pytest, mpirun, shell scripts) live in
 # tests/<stage>/extra.cmake, owned by that stage.
-foreach(stage core physics aggregate render collision study recipe cli python)
+foreach(stage core physics aggregate render collision study analysis recipe cli python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/extra.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${stage}/extra.cmake)
   endif()

@@ -1,4 +1,4 @@
-"""scripts/reproduction_plots.py pieces that the end-to-end test (study.reproduction_plots) cannot
+"""scripts/reproduction_plots.py pieces that the end-to-end test (analysis.reproduction_plots) cannot
 single out."""
 import importlib.util
 import os

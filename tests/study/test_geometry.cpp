@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/run_sand.hpp"
-#include "sand/study/analysis.hpp"
+#include "sand/analysis/analysis.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,7 +48,7 @@ TEST(Geometry, MissCountsAreThoseOfTheCollisionsAndMgFollowsFromTheWeights) {
   const auto b = j["b_frac"].get<std::vector<double>>();
   ASSERT_EQ(share.size(), 3u);
   EXPECT_EQ(share[0], 0.0);  // head on always touches
-  const std::vector<double> w = sand::study::b_weights(b);
+  const std::vector<double> w = sand::analysis::b_weights(b);
   double f = 0;
   for (std::size_t k = 0; k < w.size(); ++k) f += w[k] * share[k];
   EXPECT_NEAR(j["miss_fraction"].get<double>(), f, 1e-14);

@@ -9,9 +9,9 @@
 #include <set>
 #include <string>
 
+#include "sand/analysis/analysis.hpp"
 #include "sand/core/error.hpp"
 #include "sand/physics/contact_model.hpp"
-#include "sand/study/analysis.hpp"
 #include "sand/study/results.hpp"
 #include "sand/study/study.hpp"
 #include "sand/study/sweep.hpp"
@@ -166,9 +166,9 @@ TEST(CommittedResults, CalibrationStudyParsesAndSupportsTheDefault) {
   const auto records = sand::study::read_results(std::string(SAND_SOURCE_DIR) + "/data/studies/results/calibration-n1000.jsonl");
   ASSERT_EQ(records.size(), 128u);
   auto largest_head_on = [&](const std::string& model) {
-    sand::study::FitOptions o;
+    sand::analysis::FitOptions o;
     o.model = model;
-    const auto a = sand::study::analyse(records, o);
+    const auto a = sand::analysis::analyse(records, o);
     EXPECT_EQ(a.records, 32u) << model;
     for (const auto& p : a.per_b)
       if (p.class_name == "pca" && p.b_frac == 0.0 && p.velocity == 400.0) return p.fit.largest_fraction;

@@ -1,6 +1,6 @@
 file(GLOB SAND_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sand ${SAND_CLI_SOURCES})
-target_link_libraries(sand PRIVATE sand::study sand::collision sand::recipe sand::render sand::aggregate sand::physics sand::core CLI11::CLI11)
+target_link_libraries(sand PRIVATE sand::analysis sand::study sand::collision sand::recipe sand::render sand::aggregate sand::physics sand::core CLI11::CLI11)
 if(SAND_ENABLE_MPI)
   target_link_libraries(sand PRIVATE MPI::MPI_CXX)
   target_compile_definitions(sand PRIVATE SAND_HAVE_MPI=1)

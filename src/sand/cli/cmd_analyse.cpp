@@ -17,13 +17,13 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/analysis.hpp"
+#include "sand/analysis/comparison.hpp"
+#include "sand/analysis/hdf5_out.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
-#include "sand/study/analysis.hpp"
-#include "sand/study/comparison.hpp"
-#include "sand/study/hdf5_out.hpp"
 #include "sand/study/results.hpp"
 
 extern char** environ;
@@ -54,7 +54,7 @@ struct AnalyseArgs {
 
 std::string fmt_num(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("nan"); }
 
-std::string csv_text(const study::Analysis& a) {
+std::string csv_text(const analysis::Analysis& a) {
   std::string s =
       "class,phi_axis,mass_ratio,velocity_cm_s,b_frac,collisions,E_over_N_Ebr,E_over_N_Eroll,E_over_Nmu_Ebr,phi_ini,q,"
       "q_fitted,M_r,M_G,sigma_G,phi_ratio,ejected_mass,largest_fraction,unsettled_share";
@@ -62,7 +62,7 @@ std::string csv_text(const study::Analysis& a) {
   for (const auto& q : recipe::kQuantities)
     if (q.id > recipe::Quantity::largest_fraction) s += "," + std::string(q.name);
   s += "\n";
-  auto row = [&](const study::Point& p) {
+  auto row = [&](const analysis::Point& p) {
     const auto& f = p.fit;
     const double unsettled = f.collisions ? static_cast<double>(p.unsettled) / static_cast<double>(f.collisions) : 0.0;
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", p.class_name, p.phi_axis, p.mass_ratio,
@@ -70,7 +70,7 @@ std::string csv_text(const study::Analysis& a) {
                      f.e_over_n_ebr, f.e_over_n_eroll, f.e_over_nmu_ebr, f.phi_ini, f.q, f.q_fitted ? 1 : 0, f.M_r,
                      f.M_G, f.sigma_G, f.phi_ratio, f.ejected_mass, f.largest_fraction, unsettled);
     for (const auto& q : recipe::kQuantities)
-      if (q.id > recipe::Quantity::largest_fraction) s += fmt::format(",{}", study::fit_value(f, q.id));
+      if (q.id > recipe::Quantity::largest_fraction) s += fmt::format(",{}", analysis::fit_value(f, q.id));
     s += "\n";
   };
   for (const auto& p : a.averaged) row(p);
@@ -78,7 +78,7 @@ std::string csv_text(const study::Analysis& a) {
   return s;
 }
 
-std::string text_summary(const study::Analysis& a) {
+std::string text_summary(const analysis::Analysis& a) {
   std::string s = fmt::format("{} collisions, {} b-averaged points{}\n", a.records, a.averaged.size(),
                               a.duplicates ? fmt::format(" ({} duplicate lines ignored)", a.duplicates) : "");
   s += fmt::format("{:<14} {:>6} {:>7} {:>9} {:>10} {:>6} {:>9} {:>7} {:>7} {:>7} {:>8} {:>7} {:>9}\n", "class", "phi", "m1/m2",
@@ -123,21 +123,21 @@ std::string find_plot_script() {
 
 void run(const AnalyseArgs& a) {
   if (a.inputs.empty()) throw Error("sand analyse RESULTS.jsonl: give at least one results file");
-  study::FitOptions o;
+  analysis::FitOptions o;
   o.bins_per_decade = a.bins_per_decade;
   o.min_bins = a.min_bins;
   o.q_min_M_r = a.q_min_M_r;
   o.split = a.split;
-  o.misses = study::parse_misses(a.misses);
-  if (a.exclude_misses) o.misses = study::FitOptions::Misses::exclude;
+  o.misses = analysis::parse_misses(a.misses);
+  if (a.exclude_misses) o.misses = analysis::FitOptions::Misses::exclude;
   o.phi_of_hits_only = !a.phi_with_misses;
   o.model = a.model;
   o.allow_mixed_versions = a.allow_mixed_versions;
   o.bootstrap = a.bootstrap;
   o.interval_level = a.interval_level;
   o.bootstrap_seed = a.bootstrap_seed;
-  o.slope_fit = study::parse_slope_fit(a.slope_fit);
-  o.b_scheme = study::parse_b_weights(a.b_scheme);
+  o.slope_fit = analysis::parse_slope_fit(a.slope_fit);
+  o.b_scheme = analysis::parse_b_weights(a.b_scheme);
   std::vector<nlohmann::json> records;
   std::string study_name;
   for (const auto& in : a.inputs) {
@@ -147,9 +147,9 @@ void run(const AnalyseArgs& a) {
     }
   }
   if (records.empty()) throw Error(fmt::format("'{}': no results yet", a.inputs.front()));
-  const study::Analysis an = study::analyse(records, o);
+  const analysis::Analysis an = analysis::analyse(records, o);
 
-  nlohmann::json j = study::analysis_json(an, o, a.inputs, study_name, program_info());
+  nlohmann::json j = analysis::analysis_json(an, o, a.inputs, study_name, program_info());
 
   // -o DIR first: `--hdf5 DIR/x.h5` is the usual way to put the file beside the tables.
   if (!a.out_dir.empty()) fs::create_directories(a.out_dir);
@@ -157,22 +157,22 @@ void run(const AnalyseArgs& a) {
     const fs::path parent = fs::path(a.hdf5).parent_path();
     if (!parent.empty() && !fs::is_directory(parent))
       throw Error(fmt::format("--hdf5 '{}': folder '{}' does not exist", a.hdf5, parent.string()));
-    study::write_analysis_hdf5(a.hdf5, j, an);
+    analysis::write_analysis_hdf5(a.hdf5, j, an);
   }
 
   std::string comparison;
   std::string ref = a.compare;
   if (!a.out_dir.empty()) {
-    const nlohmann::json prov = study::table_provenance(j);
-    const auto tables = study::write_tables(an, a.out_dir + "/tables", prov);
+    const nlohmann::json prov = analysis::table_provenance(j);
+    const auto tables = analysis::write_tables(an, a.out_dir + "/tables", prov);
     j["tables"] = tables;
     if (!ref.empty()) {
       nlohmann::json cells;
-      comparison = study::compare_tables(a.out_dir + "/tables", ref, cells);
+      comparison = analysis::compare_tables(a.out_dir + "/tables", ref, cells);
       j["comparison"] = cells;
-      // The statistic that can tell agreement from noise first (study/comparison.hpp).
+      // The statistic that can tell agreement from noise first (analysis/comparison.hpp).
       nlohmann::json fair_cells;
-      const auto fair = study::fair_comparison(a.out_dir + "/tables", ref, fair_cells);
+      const auto fair = analysis::fair_comparison(a.out_dir + "/tables", ref, fair_cells);
       nlohmann::json fair_json = {{"cells", fair_cells}, {"summaries", nlohmann::json::array()}};
       for (const auto& f : fair)
         fair_json["summaries"].push_back({{"table", f.table}, {"range", f.range}, {"cells", f.cells}, {"trivial", f.trivial},
@@ -186,7 +186,7 @@ void run(const AnalyseArgs& a) {
                      "s_sand: half the 68 % bootstrap interval, at least sand's roughness along energy; s_seed: the "
                      "seed table's roughness along energy; M_r and the ejected mass in log10 (floors 1e-3 and 0.1); "
                      "cells where both are 0 by convention left out (docs/reproduction.md).\n\n" +
-                     study::fair_comparison_markdown(fair) + comparison;
+                     analysis::fair_comparison_markdown(fair) + comparison;
       write_file(a.out_dir + "/comparison.md",
                  "# sand tables vs the seed's, cell by cell\n\nreference: " + ref + "\n" + comparison);
     }

@@ -1,6 +1,6 @@
 // sand growth RESULTS.jsonl [MORE.jsonl ...] [--json] [-o DIR] [--bootstrap N]
 // The growth efficiency f_gro(v), b-averaged, and the growth threshold per class and contact
-// model, with bootstrap intervals (src/sand/study/growth.hpp; docs/ice.md).
+// model, with bootstrap intervals (src/sand/analysis/growth.hpp; docs/ice.md).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,11 +10,11 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/growth.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
-#include "sand/study/growth.hpp"
 #include "sand/study/results.hpp"
 
 namespace sand::cli {
@@ -34,7 +34,7 @@ struct GrowthArgs {
 
 std::string num(double x, const char* f = "{:.3g}") { return std::isfinite(x) ? fmt::format(fmt::runtime(f), x) : std::string("-"); }
 
-std::string threshold_text(const study::GrowthCurve& g) {
+std::string threshold_text(const analysis::GrowthCurve& g) {
   const double c = 0.01;  // cm/s -> m/s
   if (g.threshold.below) return fmt::format("below {} m/s (f_gro <= 0 at the first velocity)", num(g.threshold.v * c));
   if (g.threshold.above) return fmt::format("above {} m/s (f_gro > 0 at every velocity)", num(g.points.back().velocity * c));
@@ -47,7 +47,7 @@ std::string threshold_text(const study::GrowthCurve& g) {
   return s;
 }
 
-std::string text(const std::vector<study::GrowthCurve>& curves, const study::GrowthOptions& o) {
+std::string text(const std::vector<analysis::GrowthCurve>& curves, const analysis::GrowthOptions& o) {
   std::string s;
   for (const auto& g : curves) {
     s += fmt::format("{} | model {} | {} | m_p/m_t = {:g} ({:g} onto {:g} monomers), {} realisations\n", g.class_name, g.model,
@@ -70,8 +70,8 @@ std::string text(const std::vector<study::GrowthCurve>& curves, const study::Gro
 }
 
 void run(const GrowthArgs& a) {
-  study::GrowthOptions o;
-  o.b_scheme = study::parse_b_weights(a.b_scheme);
+  analysis::GrowthOptions o;
+  o.b_scheme = analysis::parse_b_weights(a.b_scheme);
   o.bootstrap = a.bootstrap;
   o.interval_level = a.interval_level;
   o.bootstrap_seed = a.bootstrap_seed;
@@ -82,8 +82,8 @@ void run(const GrowthArgs& a) {
     for (auto& r : study::read_results(in)) records.push_back(std::move(r));
   if (records.empty()) throw Error(fmt::format("'{}': no results yet", a.inputs.front()));
   std::size_t duplicates = 0;
-  const auto curves = study::growth_curves(study::unique_collisions(records, &duplicates), o);
-  nlohmann::json j = study::growth_json(curves, o);
+  const auto curves = analysis::growth_curves(analysis::unique_collisions(records, &duplicates), o);
+  nlohmann::json j = analysis::growth_json(curves, o);
   j["program"] = program_info();
   j["inputs"] = {{"results", a.inputs}, {"duplicates", duplicates}};
   const std::string summary = text(curves, o);

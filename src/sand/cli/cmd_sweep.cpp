@@ -16,12 +16,12 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/analysis.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/collision/collision.hpp"
 #include "sand/collision/setup.hpp"
 #include "sand/core/error.hpp"
-#include "sand/study/analysis.hpp"
 #include "sand/study/results.hpp"
 #include "sand/study/study.hpp"
 #include "sand/study/sweep.hpp"
@@ -247,7 +247,7 @@ void print_geometry(const study::Study& st, const std::vector<study::Task>& task
       miss_share.push_back(static_cast<double>(mn.first) / mn.second);
       per_b += fmt::format("{}/{} ", mn.first, mn.second);
     }
-    const std::vector<double> w = study::b_weights(bs);
+    const std::vector<double> w = analysis::b_weights(bs);
     double f = 0;
     for (std::size_t k = 0; k < w.size(); ++k) f += w[k] * miss_share[k];
     nlohmann::json j = {{"class", key.first},        {"mass_ratio", key.second},

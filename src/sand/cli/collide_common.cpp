@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/hdf5_out.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/material_option.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/units.hpp"
 #include "sand/physics/engine_options.hpp"
-#include "sand/study/hdf5_out.hpp"
 
 namespace sand::cli {
 
@@ -85,7 +85,7 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
 
 int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
   const nlohmann::json r = collision::collide(spec);
-  if (o.hdf5) study::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
+  if (o.hdf5) analysis::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
   if (!o.out_dir.empty()) {
     const std::string path = o.out_dir + "/collision.json";
     std::ofstream f(path);

@@ -1,4 +1,4 @@
-#include "sand/study/analysis.hpp"
+#include "sand/analysis/analysis.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +13,8 @@
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"
 #include "sand/recipe/table.hpp"
-#include "sand/study/study.hpp"
 
-namespace sand::study {
+namespace sand::analysis {
 namespace {
 
 namespace fs = std::filesystem;
@@ -1112,4 +1111,4 @@ std::string compare_tables(const std::string& dir, const std::string& reference,
   return "\n| table | cells compared | RMS (sand - seed) | seed inside our interval |\n|---|---|---|---|\n" + summary + out;
 }
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -8,13 +8,13 @@
 #include <filesystem>
 #include <string>
 
+#include "sand/analysis/analysis.hpp"
 #include "sand/recipe/quantities.hpp"
 #include "sand/recipe/table.hpp"
-#include "sand/study/analysis.hpp"
 
 namespace {
 
-using namespace sand::study;
+using namespace sand::analysis;
 using nlohmann::json;
 namespace sr = sand::recipe;
 

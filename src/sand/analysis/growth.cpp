@@ -1,4 +1,4 @@
-#include "sand/study/growth.hpp"
+#include "sand/analysis/growth.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,8 @@
 
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"
-#include "sand/study/study.hpp"
 
-namespace sand::study {
+namespace sand::analysis {
 
 double growth_efficiency(const Collision& c) {
   double x_max = 0;
@@ -282,4 +281,4 @@ nlohmann::json growth_json(const std::vector<GrowthCurve>& curves, const GrowthO
           {"curves", out}};
 }
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -1,4 +1,4 @@
-// The growth efficiency f_gro and the growth threshold (src/sand/study/growth.hpp) on synthetic
+// The growth efficiency f_gro and the growth threshold (src/sand/analysis/growth.hpp) on synthetic
 // collisions whose answer is known.
 #include <gtest/gtest.h>
 
@@ -6,13 +6,13 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/growth.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"
-#include "sand/study/growth.hpp"
 
 namespace {
 
-using namespace sand::study;
+using namespace sand::analysis;
 
 /// Equal masses n + n; the largest fragment holds `largest` monomers, the rest are monomers.
 Collision outcome(double n, double largest, double v, double b, int realisation, int orientation = 0) {

@@ -24,7 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace sand::study {
+namespace sand::analysis {
 
 /// One table and energy range of the fair comparison.
 struct FairSummary {
@@ -52,4 +52,4 @@ struct FairSummary {
 /// The summaries as a markdown table, with the tolerances for the mean difference.
 [[nodiscard]] std::string fair_comparison_markdown(const std::vector<FairSummary>& summaries);
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -1,4 +1,4 @@
-#include "sand/study/hdf5_out.hpp"
+#include "sand/analysis/hdf5_out.hpp"
 
 #include "sand/recipe/quantities.hpp"
 
@@ -22,7 +22,7 @@
 #include <unistd.h>
 #endif
 
-namespace sand::study {
+namespace sand::analysis {
 
 #if !defined(SAND_HAVE_HDF5)
 
@@ -302,4 +302,4 @@ std::size_t write_frames_hdf5(const std::string& xyz_frames, const std::string& 
 
 #endif
 
-}  // namespace sand::study
+}  // namespace sand::analysis

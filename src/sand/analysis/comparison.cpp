@@ -1,4 +1,4 @@
-#include "sand/study/comparison.hpp"
+#include "sand/analysis/comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 namespace fs = std::filesystem;
 
-namespace sand::study {
+namespace sand::analysis {
 namespace {
 
 constexpr const char* kTables[] = {"global_q",         "global_M_r",         "global_M_G",     "global_sigma_G",
@@ -250,4 +250,4 @@ std::string fair_comparison_markdown(const std::vector<FairSummary>& summaries) 
   return out;
 }
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -1,4 +1,4 @@
-// The fair comparison (study/comparison.hpp): roughness as a noise estimate, z from the
+// The fair comparison (analysis/comparison.hpp): roughness as a noise estimate, z from the
 // bootstrap interval and the two roughnesses, trivial cells left out, a bias reported as a bias.
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sand/analysis/comparison.hpp"
 #include "sand/recipe/table.hpp"
-#include "sand/study/comparison.hpp"
 
 namespace fs = std::filesystem;
 using namespace sand;
@@ -42,9 +42,9 @@ TEST(FairComparison, RoughnessOfWhiteNoiseIsItsStandardDeviationAndOfALineZero) 
     y.push_back(noise(gen));
     line.push_back(1.0 + 0.3 * std::log(e.back()));
   }
-  EXPECT_NEAR(study::roughness_along_energy(e, y) / 0.2, 1.0, 0.05);
-  EXPECT_LT(study::roughness_along_energy(e, line), 1e-12);
-  EXPECT_TRUE(std::isnan(study::roughness_along_energy({1.0, 2.0}, {0.0, 1.0})));
+  EXPECT_NEAR(analysis::roughness_along_energy(e, y) / 0.2, 1.0, 0.05);
+  EXPECT_LT(analysis::roughness_along_energy(e, line), 1e-12);
+  EXPECT_TRUE(std::isnan(analysis::roughness_along_energy({1.0, 2.0}, {0.0, 1.0})));
 }
 
 TEST(FairComparison, ZFromTheIntervalTrivialCellsLeftOutAndTheBiasReported) {
@@ -78,12 +78,12 @@ TEST(FairComparison, ZFromTheIntervalTrivialCellsLeftOutAndTheBiasReported) {
   recipe::write_table((dir / "ours" / "global_q.csv").string(), table("q", e, phi, ours_q));
 
   nlohmann::json cells;
-  const auto s = study::fair_comparison((dir / "ours").string(), (dir / "seed").string(), cells);
+  const auto s = analysis::fair_comparison((dir / "ours").string(), (dir / "seed").string(), cells);
   auto find = [&](const std::string& t, const std::string& r) {
     for (const auto& x : s)
       if (x.table == t && x.range == r) return x;
     ADD_FAILURE() << "no summary " << t << " " << r;
-    return study::FairSummary{};
+    return analysis::FairSummary{};
   };
   const auto g = find("global_M_G", "all");
   EXPECT_EQ(g.cells, 10u);
@@ -99,7 +99,7 @@ TEST(FairComparison, ZFromTheIntervalTrivialCellsLeftOutAndTheBiasReported) {
   EXPECT_NEAR(q.bias, -0.5, 1e-12);
   // No interval and no roughness on either side: the difference cannot be noise.
   EXPECT_DOUBLE_EQ(q.share_within_2, 0.0);
-  EXPECT_NE(study::fair_comparison_markdown(s).find("**missed**"), std::string::npos);
+  EXPECT_NE(analysis::fair_comparison_markdown(s).find("**missed**"), std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -117,7 +117,7 @@ TEST(FairComparison, PaperRoughnessUsesAllItsRowsWhenWeRanFewer) {
   const std::vector<double> e_ours{0.01, 1.0, 10.0};
   recipe::write_table((dir / "ours" / "global_M_G.csv").string(), table("M_G", e_ours, phi, {0.49, 0.49, 0.49}));
   nlohmann::json cells;
-  const auto s = study::fair_comparison((dir / "ours").string(), (dir / "seed").string(), cells);
+  const auto s = analysis::fair_comparison((dir / "ours").string(), (dir / "seed").string(), cells);
   bool found = false;
   for (const auto& x : s)
     if (x.range == "all") {
@@ -132,11 +132,11 @@ TEST(FairComparison, PaperRoughnessUsesAllItsRowsWhenWeRanFewer) {
 }
 
 TEST(FairComparison, LogTablesUseTheirFloor) {
-  EXPECT_DOUBLE_EQ(study::comparison_transform("global_M_r", 0.0), -3.0);
-  EXPECT_DOUBLE_EQ(study::comparison_transform("global_M_r", 0.1), -1.0);
-  EXPECT_TRUE(study::comparison_trivial("global_M_r", 5e-4, 0.0));
-  EXPECT_FALSE(study::comparison_trivial("global_M_r", 5e-3, 0.0));
-  EXPECT_DOUBLE_EQ(study::comparison_transform("global_M_G", 0.3), 0.3);
-  EXPECT_TRUE(study::comparison_trivial("global_q", 0.0, 0.0));
-  EXPECT_FALSE(study::comparison_trivial("global_q", 0.0, -0.2));
+  EXPECT_DOUBLE_EQ(analysis::comparison_transform("global_M_r", 0.0), -3.0);
+  EXPECT_DOUBLE_EQ(analysis::comparison_transform("global_M_r", 0.1), -1.0);
+  EXPECT_TRUE(analysis::comparison_trivial("global_M_r", 5e-4, 0.0));
+  EXPECT_FALSE(analysis::comparison_trivial("global_M_r", 5e-3, 0.0));
+  EXPECT_DOUBLE_EQ(analysis::comparison_transform("global_M_G", 0.3), 0.3);
+  EXPECT_TRUE(analysis::comparison_trivial("global_q", 0.0, 0.0));
+  EXPECT_FALSE(analysis::comparison_trivial("global_q", 0.0, -0.2));
 }

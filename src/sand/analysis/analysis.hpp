@@ -42,7 +42,7 @@
 #include "sand/core/scaling.hpp"
 #include "sand/recipe/quantities.hpp"
 
-namespace sand::study {
+namespace sand::analysis {
 
 enum class BWeights { midpoint, trapezoid };
 
@@ -255,4 +255,4 @@ std::vector<std::string> write_tables(const Analysis& a, const std::string& dir,
 /// column by phi within 0.02). Returns a printable report and fills `json` with the cells.
 [[nodiscard]] std::string compare_tables(const std::string& dir, const std::string& reference, nlohmann::json& json);
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -23,9 +23,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sand/study/analysis.hpp"
+#include "sand/analysis/analysis.hpp"
 
-namespace sand::study {
+namespace sand::analysis {
 
 /// (largest fragment - N2) / N1 of one collision, in monomer masses; N1 <= N2 is the projectile.
 [[nodiscard]] double growth_efficiency(const Collision& c);
@@ -83,4 +83,4 @@ struct GrowthCurve {
 
 [[nodiscard]] nlohmann::json growth_json(const std::vector<GrowthCurve>& curves, const GrowthOptions& options);
 
-}  // namespace sand::study
+}  // namespace sand::analysis

@@ -6,14 +6,14 @@
 #include <filesystem>
 #include <numeric>
 
+#include "sand/analysis/analysis.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"
 #include "sand/recipe/table.hpp"
-#include "sand/study/analysis.hpp"
 
 namespace {
 
-using namespace sand::study;
+using namespace sand::analysis;
 using nlohmann::json;
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }

@@ -22,9 +22,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sand/study/analysis.hpp"
+#include "sand/analysis/analysis.hpp"
 
-namespace sand::study {
+namespace sand::analysis {
 
 /// Whether this build can write HDF5.
 [[nodiscard]] bool have_hdf5();
@@ -39,4 +39,4 @@ void write_analysis_hdf5(const std::string& path, const nlohmann::json& j, const
 /// Returns the number of frames. Throws sand::Error.
 std::size_t write_frames_hdf5(const std::string& xyz_frames, const std::string& path);
 
-}  // namespace sand::study
+}  // namespace sand::analysis
