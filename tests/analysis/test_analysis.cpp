@@ -7,6 +7,8 @@
 #include <numeric>
 
 #include "sand/analysis/analysis.hpp"
+#include "sand/analysis/comparison.hpp"
+#include "sand/analysis/tables.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/rng.hpp"
 #include "sand/recipe/table.hpp"

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sand/analysis/analysis.hpp"
+#include "sand/analysis/tables.hpp"
 #include "sand/recipe/quantities.hpp"
 #include "sand/recipe/table.hpp"
 

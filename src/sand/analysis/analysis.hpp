@@ -29,10 +29,12 @@
 /// If no fragment exceeds a quarter of the total mass the largest fragment of each collision is
 /// taken as the Gaussian component, so that M_G and M_r stay defined (the seed's tables always
 /// carry one). All masses are in units of the monomer mass m0 unless "/ total mass".
+///
+/// analysis_impl.hpp says which file defines what; tables.hpp writes an analysis as recipe
+/// tables, comparison.hpp compares them with the seed's, growth.hpp and hdf5_out.hpp build on it.
 #include <cmath>
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -235,24 +237,5 @@ struct Analysis {
 /// versions that wrote the records, collisions, duplicates, points, per_b.
 [[nodiscard]] nlohmann::json analysis_json(const Analysis& a, const FitOptions& o, const std::vector<std::string>& results,
                                            const std::string& study, const nlohmann::json& program);
-
-/// The provenance each written table carries (program, study, model, material, the versions that
-/// wrote the records, results files, collisions, seeds, fit options, bootstrap), from an
-/// analysis_json().
-[[nodiscard]] nlohmann::json table_provenance(const nlohmann::json& analysis);
-
-/// Writes recipe tables ("sand-recipe-table 1", via sand::recipe::write_table) to dir:
-/// ratio_<r>/<quantity>.csv for every mass ratio, ratio_<r>/b_<b>/<quantity>.csv per impact
-/// parameter, and global_<quantity>.csv (mass ratio 1) and local_ejected_mass.csv /
-/// local_phi_ratio.csv (the smallest mass ratio below 0.1), named as the shipped tables in
-/// data/recipe/ so that a study's output can replace them, and, for a class swept over several
-/// mass ratios, class_<name>/<quantity>_vs_mass_ratio.csv (rows: velocity [cm/s], columns:
-/// m_p/m_t). Returns the files written.
-std::vector<std::string> write_tables(const Analysis& a, const std::string& dir, const nlohmann::json& provenance);
-
-/// Cell-by-cell comparison of dir/<name>.csv with reference/<name>.csv for every shipped table
-/// name present in both, at the reference's nodes (nearest row by energy within 5%, nearest
-/// column by phi within 0.02). Returns a printable report and fills `json` with the cells.
-[[nodiscard]] std::string compare_tables(const std::string& dir, const std::string& reference, nlohmann::json& json);
 
 }  // namespace sand::analysis

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -248,6 +249,111 @@ std::string fair_comparison_markdown(const std::vector<FairSummary>& summaries) 
   out += fmt::format("\nAll tables: |z| < 2 in {} of {} non-trivial cells ({:.0f} %).\n", static_cast<std::size_t>(std::lround(within)),
                      cells, cells ? 100.0 * within / static_cast<double>(cells) : 0.0);
   return out;
+}
+
+std::string compare_tables(const std::string& dir, const std::string& reference, nlohmann::json& json) {
+  static const char* kNames[] = {"global_q",         "global_M_r",         "global_M_G",     "global_sigma_G",
+                                 "global_phi_ratio", "local_ejected_mass", "local_phi_ratio"};
+  std::string out, summary;
+  json = nlohmann::json::array();
+  // Nearest row by energy within 5 %, nearest column by phi within 0.02.
+  auto row_of = [](const recipe::Table& t, double x) {
+    std::optional<std::size_t> oi;
+    for (std::size_t k = 0; k < t.n_rows(); ++k)
+      if (std::abs(std::log(t.rows.values[k] / x)) < 0.05) oi = k;
+    return oi;
+  };
+  auto col_of = [](const recipe::Table& t, double phi) {
+    std::optional<std::size_t> oj;
+    for (std::size_t k = 0; k < t.n_cols(); ++k)
+      if (std::abs(t.cols.values[k] - phi) < 0.02 &&
+          (!oj || std::abs(t.cols.values[k] - phi) < std::abs(t.cols.values[*oj] - phi)))
+        oj = k;
+    return oj;
+  };
+  auto value_at = [&](const std::optional<recipe::Table>& t, double x, double phi) -> std::optional<double> {
+    if (!t) return std::nullopt;
+    const auto i = row_of(*t, x);
+    const auto j = col_of(*t, phi);
+    if (!i || !j) return std::nullopt;
+    return t->at(*i, *j);
+  };
+  for (const char* name : kNames) {
+    const std::string ours_path = fmt::format("{}/{}.csv", dir, name);
+    const std::string ref_path = fmt::format("{}/{}.csv", reference, name);
+    if (!fs::exists(ours_path) || !fs::exists(ref_path)) continue;
+    const recipe::Table ours = recipe::read_table(ours_path);
+    const recipe::Table ref = recipe::read_table(ref_path);
+    std::optional<recipe::Table> lo_t, hi_t;
+    const std::string lo_path = fmt::format("{}/interval/{}_lo.csv", dir, name);
+    const std::string hi_path = fmt::format("{}/interval/{}_hi.csv", dir, name);
+    if (fs::exists(lo_path) && fs::exists(hi_path)) lo_t = recipe::read_table(lo_path), hi_t = recipe::read_table(hi_path);
+    std::optional<recipe::Table> n_t;  // orientations per cell: an interval from one is no interval
+    const std::string n_path = fmt::format("{}/interval/{}_orientations.csv", dir, name);
+    if (fs::exists(n_path)) n_t = recipe::read_table(n_path);
+    // Mass ratios span decades: their differences are taken in log10.
+    const bool in_log = std::string_view(name) == "global_M_r" || std::string_view(name) == "local_ejected_mass";
+    out += fmt::format("\n## {}: {} over {} (rows) and phi_ini (columns); cells: seed / sand{} (sand - seed{})\n\n", name,
+                       ref.quantity, ref.rows.name, lo_t ? " [interval]" : "", in_log ? ", in log10" : "");
+    out += fmt::format("| {} |", ref.rows.name);
+    for (double phi : ref.cols.values) out += fmt::format(" {:.3g} |", phi);
+    out += "\n|---|";
+    for (std::size_t j = 0; j < ref.n_cols(); ++j) out += "---|";
+    out += "\n";
+    std::size_t compared = 0, with_interval = 0, inside = 0, single = 0;
+    double sq = 0;
+    for (std::size_t i = 0; i < ref.n_rows(); ++i) {
+      const double x = ref.rows.values[i];
+      out += fmt::format("| {:.3g} |", x);
+      for (std::size_t j = 0; j < ref.n_cols(); ++j) {
+        const double phi = ref.cols.values[j];
+        const double seed_v = ref.at(i, j);
+        nlohmann::json cellj = {{"table", name}, {"energy", x}, {"phi_ini", phi}, {"seed", seed_v}};
+        const auto v = value_at(ours, x, phi);
+        if (!v) {
+          cellj["sand"] = nullptr;
+          out += fmt::format(" {:.3g} / - |", seed_v);
+          json.push_back(cellj);
+          continue;
+        }
+        cellj["sand"] = *v;
+        double diff = *v - seed_v;
+        if (in_log) diff = (*v > 0 && seed_v > 0) ? std::log10(*v / seed_v) : NAN;
+        if (std::isfinite(diff)) ++compared, sq += diff * diff;
+        cellj["difference"] = std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json(nullptr);
+        std::string iv;
+        const auto lo = value_at(lo_t, x, phi), hi = value_at(hi_t, x, phi);
+        const auto n_or = value_at(n_t, x, phi);
+        if (lo && hi && n_or && *n_or < 2) {
+          ++single;
+          iv = " [1 orientation]";
+        } else if (lo && hi) {
+          ++with_interval;
+          const bool in = *lo <= seed_v && seed_v <= *hi;
+          inside += in ? 1 : 0;
+          cellj["interval"] = {*lo, *hi};
+          cellj["seed_inside"] = in;
+          iv = fmt::format(" [{:.3g}, {:.3g}]{}", *lo, *hi, in ? "" : " *");
+        }
+        out += fmt::format(" {:.3g} / {:.3g}{} ({:+.2g}) |", seed_v, *v, iv, diff);
+        json.push_back(cellj);
+      }
+      out += "\n";
+    }
+    const double rms = compared ? std::sqrt(sq / static_cast<double>(compared)) : NAN;
+    out += fmt::format("\n{} of {} seed cells compared; RMS difference {:.3g}{}", compared, ref.n_rows() * ref.n_cols(), rms,
+                       in_log ? " (log10)" : "");
+    if (lo_t) out += fmt::format("; the seed's value lies inside our interval in {} of {} cells with an interval (* marks the others)", inside, with_interval);
+    if (single) out += fmt::format("; {} cells have one orientation at some b (no interval)", single);
+    out += "\n";
+    summary += fmt::format("| {} | {} / {} | {:.3g}{} | {} |\n", name, compared, ref.n_rows() * ref.n_cols(), rms,
+                           in_log ? " (log10)" : "",
+                           lo_t ? fmt::format("{} of {}{}", inside, with_interval,
+                                              single ? fmt::format(" ({} cells: 1 orientation)", single) : std::string())
+                                : std::string("-"));
+  }
+  if (out.empty()) return "no table of the same name in both directories\n";
+  return "\n| table | cells compared | RMS (sand - seed) | seed inside our interval |\n|---|---|---|---|\n" + summary + out;
 }
 
 }  // namespace sand::analysis

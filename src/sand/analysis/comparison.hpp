@@ -1,7 +1,8 @@
 #pragma once
 /// \file comparison.hpp
-/// A comparison of our recipe tables with the seed's that can tell agreement from noise
-/// (issue 22; docs/reproduction.md, "How the tables are compared").
+/// Comparisons of our recipe tables with the seed's: cell by cell (compare_tables, the last
+/// function below), and one that can tell agreement from noise (issue 22; docs/reproduction.md,
+/// "How the tables are compared").
 ///
 /// Per cell of a seed table (its nodes; ours looked up at the nearest row within 5 % and column
 /// within 0.02, as compare_tables):
@@ -51,5 +52,10 @@ struct FairSummary {
 
 /// The summaries as a markdown table, with the issue's tolerances for the mean difference.
 [[nodiscard]] std::string fair_comparison_markdown(const std::vector<FairSummary>& summaries);
+
+/// Cell-by-cell comparison of dir/<name>.csv with reference/<name>.csv for every shipped table
+/// name present in both, at the reference's nodes (nearest row by energy within 5%, nearest
+/// column by phi within 0.02). Returns a printable report and fills `json` with the cells.
+[[nodiscard]] std::string compare_tables(const std::string& dir, const std::string& reference, nlohmann::json& json);
 
 }  // namespace sand::analysis

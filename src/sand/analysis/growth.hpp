@@ -15,7 +15,7 @@
 /// two bracketing velocities. Its interval comes from a bootstrap of whole curves: each replicate
 /// draws R - 1 of the R aggregate realisations with replacement (one realisation holds the same
 /// pair of aggregates at every v and b, so the curve's points are not independent) and, within a
-/// realisation, m - 1 of its m orientations at each (v, b) (McCarthy & Snowden, as analysis.cpp),
+/// realisation, m - 1 of its m orientations at each (v, b) (McCarthy & Snowden, as analysis_bootstrap.cpp),
 /// recomputes f_gro(v) and its crossing. With one realisation, the orientations alone are drawn.
 #include <cstdint>
 #include <string>

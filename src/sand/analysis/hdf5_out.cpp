@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "sand/analysis/tables.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
 #include "sand/recipe/table.hpp"

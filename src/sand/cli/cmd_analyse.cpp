@@ -20,6 +20,7 @@
 #include "sand/analysis/analysis.hpp"
 #include "sand/analysis/comparison.hpp"
 #include "sand/analysis/hdf5_out.hpp"
+#include "sand/analysis/tables.hpp"
 #include "sand/cli/checks.hpp"
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"

@@ -3,7 +3,7 @@
 /// The one registry of the recipe's outcome quantities and table axes. The analysis (fits,
 /// intervals, JSON, CSV), the table writer, the recipe reader, the comparison, the CLI and the
 /// Python binding iterate this list; adding a quantity is an entry here and its computation in
-/// the analysis (study/analysis.cpp, fit_weighted and fit_value).
+/// the analysis (analysis/analysis_fit.cpp, fit_weighted and fit_value).
 #include <array>
 #include <cstddef>
 #include <cstdint>
