@@ -75,14 +75,14 @@ def main():
     b = sand.generate("tpca", n, seed=12, df=1.8, kf=1.3)
     ma, mb = sand.measure(a), sand.measure(b)
     for name, m in (("projectile", ma), ("target", mb)):
-        print(f"{name}: N = {m['N']}, phi_sigma = {m['phi_sigma']:.3f}, R_sigma = {m['R_sigma'] * 1e4:.3f} um, "
-              f"R_out = {m['R_out'] * 1e4:.3f} um, R_g = {m['R_g'] * 1e4:.3f} um, coordination = {m['coordination']:.2f}")
+        print(f"{name}: N = {m['n']}, phi_sigma = {m['phi_sigma']:.3f}, R_sigma = {m['r_sigma'] * 1e4:.3f} um, "
+              f"R_out = {m['r_out'] * 1e4:.3f} um, R_g = {m['r_g'] * 1e4:.3f} um, coordination = {m['coordination']:.2f}")
     fig, axes = plt.subplots(1, 2, figsize=(8, 4))
     for ax, agg, m, name in zip(axes, (a, b), (ma, mb), ("projectile", "target")):
         x = agg.positions - agg.centre_of_mass()
         draw(ax, x, agg.radius, ["tab:orange" if name == "projectile" else "tab:blue"] * len(agg),
-             f"{name}: N = {m['N']}, phi_sigma = {m['phi_sigma']:.2f}")
-        ax.add_patch(Circle((0, 0), m["R_sigma"] * 1e4, fill=False, ls="--", color="gray"))
+             f"{name}: N = {m['n']}, phi_sigma = {m['phi_sigma']:.2f}")
+        ax.add_patch(Circle((0, 0), m["r_sigma"] * 1e4, fill=False, ls="--", color="gray"))
     fig.tight_layout()
     fig.savefig(os.path.join(args.outdir, "aggregates.png"), dpi=110)
     plt.close(fig)

@@ -7,20 +7,22 @@
 set(SAND_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "site-packages folder, relative to CMAKE_INSTALL_PREFIX, for the Python package")
 
-pybind11_add_module(sand_recipe_python MODULE sand_recipe.cpp recipe_bindings.cpp)
+pybind11_add_module(sand_recipe_python MODULE sand_recipe.cpp bind_recipe.cpp)
 set_target_properties(sand_recipe_python PROPERTIES
   OUTPUT_NAME sand_recipe
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(sand_recipe_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sand_recipe_python PRIVATE sand::recipe sand::core)
 
-pybind11_add_module(sand_python MODULE sand_module.cpp recipe_bindings.cpp)
+# One binding file per stage (bindings.hpp), the conversions they share in convert.cpp.
+pybind11_add_module(sand_python MODULE sand_module.cpp convert.cpp bind_core.cpp bind_physics.cpp bind_aggregate.cpp
+                    bind_render.cpp bind_collision.cpp bind_study.cpp bind_recipe.cpp)
 set_target_properties(sand_python PROPERTIES
   OUTPUT_NAME _sand
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/sand)
 target_include_directories(sand_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sand_python PRIVATE sand::study sand::collision sand::aggregate sand::physics sand::recipe
-                                          sand::core)
+target_link_libraries(sand_python PRIVATE sand::study sand::collision sand::render sand::aggregate sand::physics
+                                          sand::recipe sand::core)
 
 # The pure-Python part, copied next to the module (configure_file re-copies an edited file).
 file(GLOB _sand_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.py)

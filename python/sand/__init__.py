@@ -2,42 +2,50 @@
 
 The whole pipeline of the ``sand`` program on numpy arrays (docs/python.md):
 
-    materials        Material, contact_models(), parse_contact_model()
-    aggregates       Aggregate, generate(), read_xyz(), write_xyz(), measure(),
+    materials        Material, contact_models(), parse_contact_model(), model_energies()
+    validations      validate(), validation_names()
+    aggregates       Aggregate, generate(), read_xyz(), write_xyz(), measure(), render(),
                      to_ase(), from_ase()
     collisions       collide()
-    studies          sweep(), analyse()
+    studies          sweep(), analyse() (and the recipe tables it writes), growth()
     the recipe       sand.recipe (Recipe, read_table, write_table, log_grid_edges)
 
 Units are cgs everywhere (cm, g, s, erg, cm/s); an argument given as a string may carry a unit
-("1m/s", "0.6um"), as on the command line. Bad input raises ValueError (sand.Error is one)
-naming the argument; a missing input file raises FileNotFoundError (sand.MissingFileError,
-also a sand.Error).
+("1m/s", "0.6um"), as on the command line. Keys and defaults are the command line's (`n`,
+`r_sigma`; sweep's jobs and errors file). Every error is a sand.Error (a ValueError) naming the
+argument; a missing input file raises sand.MissingFileError (also a FileNotFoundError), a sweep
+with failed collisions sand.SweepError. Importing the package changes nothing outside it (no
+environment variables, no working folder).
 """
+from __future__ import annotations
+
 import math as _math
 import os as _os
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as _np
 
 from . import _sand
-from ._sand import Error, Material, parse_contact_model, generator_methods, program_info, have_hdf5
-from ._aggregate import Aggregate, to_ase, from_ase
-from ._files import MissingFileError, need_file as _need_file
+from ._sand import Error, Material, parse_contact_model, generator_methods, program_info, have_hdf5, validation_names
+from ._aggregate import Aggregate, to_ase, from_ase, check_radius as _check_radius
+from ._errors import MissingFileError, SweepError, PathLike, need_file as _need_file
 from . import recipe
 
 __all__ = [
-    "Error", "Material", "contact_models", "parse_contact_model", "model_energies", "generator_methods",
-    "program_info", "Aggregate", "generate", "read_xyz", "write_xyz", "measure", "to_ase", "from_ase", "collide",
-    "sweep", "analyse", "growth", "recipe", "quantity", "have_hdf5", "MissingFileError",
+    "Error", "MissingFileError", "SweepError", "Material", "contact_models", "parse_contact_model", "model_energies",
+    "validate", "validation_names", "generator_methods", "program_info", "Aggregate", "generate", "read_xyz",
+    "write_xyz", "measure", "render", "to_ase", "from_ase", "collide", "sweep", "analyse", "growth", "recipe",
+    "quantity", "have_hdf5",
 ]
 
-__version__ = program_info().get("version", "unknown")
+__version__: str = program_info().get("version", "unknown")
 
-# An installed package carries the shipped recipe tables (sand/data/recipe); the recipe reads
-# SAND_RECIPE_TABLES when no table folder is given.
+#: What the aggregate arguments take: a sand.Aggregate, an ase.Atoms, an (N, 3) array [cm] or a file.
+AggregateLike = Any
+
 # Material.from_toml (compiled) says a missing file as Python does, too.
 _from_toml = Material.from_toml
-def _material_from_toml(path):
+def _material_from_toml(path: PathLike) -> Material:
     return _from_toml(_need_file(path, "material file"))
 
 
@@ -46,7 +54,7 @@ Material.from_toml = staticmethod(_material_from_toml)
 # Material.resolve (compiled, the one reading of a material argument: a preset name or a TOML
 # file) says a missing file as Python does too; an unknown name keeps the compiled message.
 _resolve = Material.resolve
-def _material_resolve(spec):
+def _material_resolve(spec: PathLike) -> Material:
     spec = _os.fspath(spec)
     if spec not in Material.presets() and (spec.endswith(".toml") or _os.sep in spec):
         _need_file(spec, "material file")
@@ -56,71 +64,85 @@ def _material_resolve(spec):
 _material_resolve.__doc__ = _resolve.__doc__
 Material.resolve = staticmethod(_material_resolve)
 
-_tables = _os.path.join(_os.path.dirname(__file__), "data", "recipe")
-if _os.path.isdir(_tables):
-    _os.environ.setdefault("SAND_RECIPE_TABLES", _tables)
-
 
 # --- helpers ---------------------------------------------------------------------------------
 
-def quantity(value, dimension, name="value"):
+def quantity(value: Union[float, str], dimension: str, name: str = "value") -> float:
     """A number in cgs from a number or a string with an optional unit ('1m/s', '0.6um').
 
     dimension: length, velocity, mass, time, energy, pressure, surface_energy, density or
-    dimensionless. Raises ValueError naming `name` for a non-finite or malformed value."""
+    dimensionless. Raises sand.Error naming `name` for a non-finite or malformed value."""
     if isinstance(value, str):
         return _sand.parse_quantity(value, dimension, name)
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number or a string with a unit, got {value!r}") from None
+        raise Error(f"{name}: expected a number or a string with a unit, got {value!r}") from None
     if not _math.isfinite(x):
-        raise ValueError(f"{name}: must be finite, got {x}")
+        raise Error(f"{name}: must be finite, got {x}")
     return x
 
 
-def _positive(value, dimension, name, allow_zero=False):
+def _positive(value: Union[float, str], dimension: str, name: str, allow_zero: bool = False) -> float:
     x = quantity(value, dimension, name)
     if x < 0 or (x == 0 and not allow_zero):
-        raise ValueError(f"{name}: must be {'>= 0' if allow_zero else 'positive'}, got {x}")
+        raise Error(f"{name}: must be {'>= 0' if allow_zero else 'positive'}, got {x}")
     return x
 
 
-def _count(value, name, minimum):
+def _count(value: Any, name: str, minimum: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, _np.integer)):
-        raise ValueError(f"{name}: expected an integer, got {value!r}")
+        raise Error(f"{name}: expected an integer, got {value!r}")
     if value < minimum:
-        raise ValueError(f"{name}: must be at least {minimum}, got {value}")
+        raise Error(f"{name}: must be at least {minimum}, got {value}")
     return int(value)
 
 
-def _material(material):
+def _text(value: Any, name: str) -> str:
+    if not isinstance(value, str):
+        raise Error(f"{name}: expected a string, got {value!r}")
+    return value
+
+
+def _material(material: Union[str, PathLike, Material]) -> Material:
     if isinstance(material, Material):
         material.validate()
         return material
     if isinstance(material, (str, _os.PathLike)):
         return Material.resolve(material)
-    raise ValueError(f"material: expected a preset ({', '.join(Material.presets())}), a material TOML file or a "
-                     f"sand.Material, got {material!r}")
+    raise Error(f"material: expected a preset ({', '.join(Material.presets())}), a material TOML file or a "
+                f"sand.Material, got {material!r}")
 
 
-def _positions(x, name):
-    """(positions, radius-or-None, info) from an Aggregate, an ase.Atoms or an (N, 3) array."""
+def _positions(x: AggregateLike, name: str) -> Tuple[_np.ndarray, Optional[float], Dict[str, Any]]:
+    """(positions, radius-or-None, info) from an Aggregate, an ase.Atoms, an XYZ file or an
+    (N, 3) array (checked by the compiled module)."""
     if isinstance(x, Aggregate):
         return x.positions, x.radius, x.info
+    if isinstance(x, (str, _os.PathLike)):
+        agg = read_xyz(x)
+        return agg.positions, agg.radius, agg.info
     if type(x).__name__ == "Atoms" and hasattr(x, "get_positions"):
         agg = from_ase(x)
         return agg.positions, agg.radius, agg.info
-    try:
-        a = _np.asarray(x, dtype=_np.float64)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: expected an (N, 3) array of monomer centres [cm], an Aggregate or ase.Atoms ({e})") from None
-    return a, None, {}
+    return _sand.positions(x, name), None, {}
 
 
-# --- materials and contact models ------------------------------------------------------------
+class _Keys(dict):
+    """A result dict whose keys are the command line's; an older key (N, R_sigma, ...) says its
+    new name in the KeyError."""
 
-def contact_models():
+    _renamed = {"N": "n", "R_sigma": "r_sigma", "R_out": "r_out", "R_g": "r_g"}
+
+    def __missing__(self, key: Any) -> Any:
+        if key in self._renamed:
+            raise KeyError(f"{key!r}: the key is now {self._renamed[key]!r}, as `sand measure --json` names it")
+        raise KeyError(key)
+
+
+# --- materials, contact models, validations ---------------------------------------------------
+
+def contact_models() -> List[Dict[str, Any]]:
     """The contact-model presets (`sand collide --model NAME`, docs/contact-models.md).
 
     Returns a list of dicts with keys name, summary and default (True for the preset that the
@@ -129,16 +151,45 @@ def contact_models():
     return _sand.contact_models()
 
 
-def model_energies(model, material="quartz"):
+def model_energies(model: str, material: Union[str, PathLike, Material] = "quartz") -> Dict[str, Any]:
     """The energies a contact-model preset charges for a material [erg]: a dict with
     first_contact, every_contact, break_extra and units."""
-    return _sand.model_energies(model, _material(material))
+    return _sand.model_energies(_text(model, "model"), _material(material))
+
+
+def validate(names: Union[str, Sequence[str]] = "all", model: str = "pd09",
+             material: Union[str, PathLike, Material] = "quartz", dt_fraction: float = 0.1, threads: int = 2,
+             seed: int = 1, energy_steps: int = 100000, break_cost: Optional[float] = None,
+             first_contact: Optional[str] = None) -> List[Dict[str, Any]]:
+    """Run the engine's physics validations (`sand validate NAMES --json`, the same code).
+
+    names          a validation (sand.validation_names(): jkr, sticking, rolling, breaking,
+                   energy, momentum, threads, models), a list of them, or 'all'
+    model          the contact-model preset checked (default pd09; 'models' checks every preset)
+    break_cost     with model='break-cost': its beta in [0, 1]
+    first_contact  with model='break-cost': 'every' (default) or 'once'
+    material       'quartz' | 'ice' | a material .toml file | a sand.Material
+    dt_fraction    time step as a fraction of t_c
+    threads        threads: the thread count compared with 1
+    seed           seed of the test clusters
+    energy_steps   energy: steps of the drift run
+
+    Returns a list with one dict per checked quantity, as the command's JSON: name, measured,
+    expected, unit, tolerance, absolute, pass, extra, program, material, inputs. A failed check
+    is a dict with pass False (the command exits 1 then): look at every 'pass'."""
+    if isinstance(names, str):
+        names = [names]
+    names = [_text(n, "names") for n in names]
+    bc = -1.0 if break_cost is None else quantity(break_cost, "dimensionless", "break_cost")
+    return _sand.validate(names, _text(model, "model"), bc, "" if first_contact is None else _text(first_contact, "first_contact"),
+                          _material(material), quantity(dt_fraction, "dimensionless", "dt_fraction"),
+                          _count(threads, "threads", 1), _count(seed, "seed", 0), _count(energy_steps, "energy_steps", 1))
 
 
 # --- aggregates ------------------------------------------------------------------------------
 
-def generate(method="tpca", n=100, seed=1, df=2.0, kf=1.6, radius=6e-5, target_phi=0.25,
-             rg_convention="point-mass"):
+def generate(method: str = "tpca", n: int = 100, seed: int = 1, df: float = 2.0, kf: float = 1.6,
+             radius: Union[float, str] = 6e-5, target_phi: float = 0.25, rg_convention: str = "point-mass") -> Aggregate:
     """Generate an aggregate (`sand generate`), reproducible from the seed.
 
     method   tpca (tunable PCA, df and kf), pca (= bpca), bcca, bam1, bam2, compact, ...
@@ -156,57 +207,126 @@ def generate(method="tpca", n=100, seed=1, df=2.0, kf=1.6, radius=6e-5, target_p
     df = quantity(df, "dimensionless", "df")
     kf = quantity(kf, "dimensionless", "kf")
     r = _positive(radius, "length", "radius")
-    pos, r, info = _sand.generate(method, n, seed, df, kf, r, quantity(target_phi, "dimensionless", "target_phi"),
-                                  rg_convention)
+    pos, r, info = _sand.generate(_text(method, "method"), n, seed, df, kf, r,
+                                  quantity(target_phi, "dimensionless", "target_phi"), _text(rg_convention, "rg_convention"))
     return Aggregate(pos, r, info)
 
 
-def read_xyz(path):
+def read_xyz(path: PathLike) -> Aggregate:
     """Read an extended-XYZ aggregate (docs/file-format.md) into a sand.Aggregate.
 
-    Raises FileNotFoundError if there is no such file, ValueError "FILE:LINE: reason" on
-    malformed input (wrong columns, NaN, negative radius, zero or overlapping monomers)."""
+    Raises sand.MissingFileError (a FileNotFoundError) if there is no such file, sand.Error
+    "FILE:LINE: reason" on malformed input (wrong columns, NaN, negative radius, zero or
+    overlapping monomers)."""
     pos, r, info = _sand.read_xyz(_need_file(path, "aggregate file"))
     return Aggregate(pos, r, info)
 
 
-def write_xyz(path, aggregate, radius=None):
-    """Write an aggregate (a sand.Aggregate, ase.Atoms or an (N, 3) array in cm with `radius`
-    [cm]) as extended XYZ (OVITO reads it)."""
-    pos, r, info = _positions(aggregate, "aggregate")
+def _with_radius(aggregate: AggregateLike, radius: Optional[Union[float, str]], name: str = "aggregate"):
+    pos, r, info = _positions(aggregate, name)
     if radius is not None:
         r = _positive(radius, "length", "radius")
     if r is None:
-        raise ValueError("radius: give the monomer radius [cm] with a bare positions array")
+        raise Error("radius: give the monomer radius [cm] with a bare positions array")
+    return pos, r, info
+
+
+def write_xyz(path: PathLike, aggregate: AggregateLike, radius: Optional[Union[float, str]] = None) -> None:
+    """Write an aggregate (a sand.Aggregate, ase.Atoms or an (N, 3) array in cm with `radius`
+    [cm]) as extended XYZ (OVITO reads it)."""
+    pos, r, info = _with_radius(aggregate, radius)
     _sand.write_xyz(_os.fspath(path), pos, r, info)
 
 
-def measure(aggregate, radius=None, orientations=256, area="exact", pixel_size=0.0, seed=1):
+def measure(aggregate: AggregateLike, radius: Optional[Union[float, str]] = None, orientations: int = 256,
+            area: str = "exact", pixel_size: float = 0.0, seed: int = 1) -> Dict[str, Any]:
     """Structure measures of an aggregate (`sand measure`).
 
-    aggregate     a sand.Aggregate, ase.Atoms or an (N, 3) float64 array of monomer centres [cm]
+    aggregate     a sand.Aggregate, ase.Atoms, an extended-XYZ file or an (N, 3) float64 array
+                  of monomer centres [cm]
     radius        monomer radius [cm]; needed with a bare array (default: the aggregate's)
     orientations  directions of the orientation average of the projected area sigma
     area          'exact' (union of discs) or 'pixel' (the seed-like convention)
     pixel_size    pixel side [monomer radii], pixel method only; 0 = default (0.5)
     seed          seed of the random rotation of the directions
 
-    Returns a dict: N, phi_sigma = N (a / R_sigma)^3, R_sigma = sqrt(sigma / pi) [cm], R_out
-    (enclosing sphere about the centre of mass) [cm], R_g (radius of gyration of the centres)
-    [cm], coordination (mean touching neighbours), sigma and sigma_spread [cm^2], contacts,
-    monomer_radius [cm], area_method, orientations, pixel_size [cm], units."""
-    pos, r, _ = _positions(aggregate, "aggregate")
-    if radius is not None:
-        r = _positive(radius, "length", "radius")
-    if r is None:
-        raise ValueError("radius: give the monomer radius [cm] with a bare positions array")
-    return _sand.measure(pos, r, _count(orientations, "orientations", 1), area,
-                         quantity(pixel_size, "dimensionless", "pixel_size"), _count(seed, "seed", 0))
+    Returns a dict under the keys of `sand measure --json`: n, phi_sigma = n (a / r_sigma)^3,
+    r_sigma = sqrt(sigma / pi) [cm], r_out (enclosing sphere about the centre of mass) [cm],
+    r_g (radius of gyration of the centres) [cm], coordination (mean touching neighbours),
+    sigma and sigma_spread [cm^2], contacts, components, monomer_radius [cm], area_method,
+    orientations, pixel_size [cm], units."""
+    pos, r, _ = _with_radius(aggregate, radius)
+    return _Keys(_sand.measure(pos, r, _count(orientations, "orientations", 1), _text(area, "area"),
+                               quantity(pixel_size, "dimensionless", "pixel_size"), _count(seed, "seed", 0)))
+
+
+def _vectors(v: Any, name: str) -> List[Tuple[float, float, float]]:
+    try:
+        a = _np.asarray(v, dtype=_np.float64)
+    except (TypeError, ValueError):
+        raise Error(f"{name}: expected a direction (x, y, z) or one per aggregate, got {v!r}") from None
+    if a.ndim == 1:
+        a = a.reshape(1, -1)
+    if a.ndim != 2 or a.shape[1] != 3 or not _np.isfinite(a).all():
+        raise Error(f"{name}: expected a direction (x, y, z) or one per aggregate, got {v!r}")
+    return [tuple(float(x) for x in row) for row in a]
+
+
+def render(aggregates: Union[AggregateLike, Sequence[AggregateLike]], output: PathLike,
+           radius: Optional[Union[float, str]] = None, size: int = 800, height: Optional[int] = None,
+           view: Any = None, up: Any = (0.0, 1.0, 0.0), circles: bool = False, annotate: bool = False,
+           captions: Union[None, str, Sequence[str]] = None, title: str = "", colour_by: str = "none",
+           labels: Any = None, scale_bar: bool = True, scale_bar_um: float = 0.0, transparent: bool = False,
+           columns: int = 0, common_scale: bool = False, orientations: int = 256, area: str = "exact",
+           seed: int = 1) -> Dict[str, Any]:
+    """Draw aggregates as shaded spheres into a PNG (`sand render`); several make panels.
+
+    aggregates    one aggregate (a sand.Aggregate, ase.Atoms, an extended-XYZ file or an (N, 3)
+                  array [cm] with `radius`) or a list of them (one panel each)
+    output        the PNG to write
+    size, height  picture (panel) width and height [px] (height default: size), 16..16384
+    view          direction the viewer looks along, (x, y, z) (default (0, 0, -1)), or one per
+                  aggregate; up: the screen-up direction
+    circles       draw the r_out (black) and r_sigma (grey) circles
+    annotate      add the measured phi_sigma to the caption
+    captions      a caption, or one per aggregate (markup: _{sub} ^{sup} \\phi \\sigma ...)
+    title         title above the panels
+    colour_by     'none' or 'components' (touching groups); labels: an int array per aggregate
+                  (one label per monomer, e.g. a collision's 'fragment'), or None
+    scale_bar     draw the scale bar; scale_bar_um its length [um] (0 = automatic)
+    transparent   transparent background
+    columns       panels per row (0: all in one row); common_scale: one scale for all panels
+    orientations, area, seed  the measure for the circles and the annotation (sand measure)
+
+    Returns what was drawn as `sand render --json` does (output, inputs with n,
+    monomer_radius, view, and r_out, r_sigma, phi_sigma when measured, size_px, units)."""
+    many = isinstance(aggregates, (list, tuple))
+    items = list(aggregates) if many else [aggregates]
+    if not items:
+        raise Error("aggregates: give at least one aggregate")
+    aggs = []
+    for k, x in enumerate(items):
+        pos, r, _ = _with_radius(x, radius, f"aggregates[{k}]" if many else "aggregates")
+        aggs.append((pos, r, _os.fspath(x) if isinstance(x, (str, _os.PathLike)) else None))
+    if isinstance(captions, str):
+        captions = [captions]
+    caps = [_text(c, "captions") for c in (captions or [])]
+    if labels is None:
+        labs: List[Any] = []
+    else:
+        labs = list(labels) if many else [labels]
+        labs = [None if x is None else [int(v) for v in _np.asarray(x, dtype=_np.int64).ravel()] for x in labs]
+    return _sand.render(aggs, _os.fspath(output), _count(size, "size", 16), 0 if height is None else _count(height, "height", 16),
+                        [] if view is None else _vectors(view, "view"), _vectors(up, "up")[0], bool(circles),
+                        bool(annotate), caps, _text(title, "title"), _text(colour_by, "colour_by"), labs, bool(scale_bar),
+                        _positive(scale_bar_um, "dimensionless", "scale_bar_um", allow_zero=True), bool(transparent),
+                        _count(columns, "columns", 0), bool(common_scale), _count(orientations, "orientations", 1),
+                        _text(area, "area"), _count(seed, "seed", 0))
 
 
 # --- collisions ------------------------------------------------------------------------------
 
-def _source(x, name, material):
+def _source(x: AggregateLike, name: str, material: Material):
     if isinstance(x, (str, _os.PathLike)):
         x = _os.fspath(x)
         if x.split(":", 1)[0] not in generator_methods():  # a file, not a spec like 'tpca:n=200'
@@ -218,9 +338,13 @@ def _source(x, name, material):
     return (pos, float(r), info)
 
 
-def collide(a, b, v="1m/s", b_frac=0.0, seed=1, model="", material="quartz", threads=1, dt=None,
-            dt_fraction=0.1, tvis=0.0, max_time=None, max_wall=0.0, frames=None, frame_every=0,
-            pictures=None, progress=None, arrays=True):
+def collide(a: AggregateLike, b: AggregateLike, v: Union[float, str] = "1m/s", b_frac: float = 0.0, seed: int = 1,
+            model: str = "", material: Union[str, PathLike, Material] = "quartz", threads: int = 1,
+            dt: Optional[Union[float, str]] = None, dt_fraction: float = 0.1, tvis: Union[float, str] = 0.0,
+            max_time: Optional[Union[float, str]] = None, max_wall: Union[float, str] = 0.0,
+            frames: Optional[PathLike] = None, frame_every: int = 0, pictures: Optional[PathLike] = None,
+            progress: Optional[Callable[[float, float], Optional[bool]]] = None,
+            arrays: bool = True) -> Dict[str, Any]:
     """Collide two aggregates and return the settled outcome (`sand collide A B --v V --json`).
 
     a, b         projectile and target: a sand.Aggregate, ase.Atoms, an (N, 3) float64 array of
@@ -257,11 +381,11 @@ def collide(a, b, v="1m/s", b_frac=0.0, seed=1, model="", material="quartz", thr
     vel = _positive(v, "velocity", "v")
     bf = quantity(b_frac, "dimensionless", "b_frac")
     if not 0.0 <= bf < 1.0:
-        raise ValueError(f"b_frac: must be in [0, 1), got {bf}")
-    if model:
+        raise Error(f"b_frac: must be in [0, 1), got {bf}")
+    if _text(model, "model"):
         parse_contact_model(model)
     if progress is not None and not callable(progress):
-        raise ValueError("progress: expected a callable progress(t, t_max) or None")
+        raise Error("progress: expected a callable progress(t, t_max) or None")
     dtf = quantity(dt_fraction, "dimensionless", "dt_fraction")  # its range: the engine's table
     return _sand.collide(
         _source(a, "a", mat), _source(b, "b", mat), vel, bf, _count(seed, "seed", 0), mat, model,
@@ -275,34 +399,44 @@ def collide(a, b, v="1m/s", b_frac=0.0, seed=1, model="", material="quartz", thr
 
 # --- studies ---------------------------------------------------------------------------------
 
-def sweep(study, out=None, jobs=1, fake=None, progress_interval=10.0, errors=None):
+def sweep(study: PathLike, out: Optional[PathLike] = None, jobs: Optional[int] = None, fake: Optional[float] = None,
+          progress_interval: float = 10.0, errors: Optional[PathLike] = None, check: bool = True) -> Dict[str, Any]:
     """Run the collisions of a study (`sand sweep STUDY.toml -o OUT --jobs K`); resumable.
 
     study   the study TOML file (docs/study.md)
     out     the results file (JSON lines), appended to; tasks already in it are skipped
-            (default: STUDY's stem + '.jsonl' in the current folder)
-    jobs    threads, one collision each
+            (default: STUDY's stem + '.jsonl' in the current folder, as the command's)
+    jobs    collisions in parallel, one thread each (default: every core, as the command's)
     fake    testing: replace each collision by a toy record after fake x (0.5..1.5) s of sleep
     progress_interval  seconds between progress lines (stderr)
-    errors  failed tasks are appended here as JSON lines (default: stderr only)
+    errors  failed tasks are appended here as JSON lines (default: OUT + '.errors.jsonl', as
+            the command's)
+    check   raise sand.SweepError when a collision failed (default, as the command exits 1);
+            False returns the counts instead, failures in 'failed'
 
-    Returns a dict: total, skipped, done, failed, seconds, results (the path)."""
+    Returns a dict: total, skipped, done, failed, seconds, jobs, results (the path), errors (the
+    failed tasks' file), truncated_bytes (a torn last line cut from the results file)."""
     study = _need_file(study, "study file")
     if out is None:
         out = _os.path.splitext(_os.path.basename(study))[0] + ".jsonl"
+    out = _os.fspath(out)
     f = -1.0 if fake is None else _positive(fake, "time", "fake", allow_zero=True)
-    return _sand.sweep(study, _os.fspath(out), _count(jobs, "jobs", 1), f,
-                       _positive(progress_interval, "time", "progress_interval"),
-                       "" if errors is None else _os.fspath(errors))
+    stats = _sand.sweep(study, out, 0 if jobs is None else _count(jobs, "jobs", 1), f,
+                        _positive(progress_interval, "time", "progress_interval"),
+                        out + ".errors.jsonl" if errors is None else _os.fspath(errors), _os.isatty(2))
+    if check and stats["failed"]:
+        raise SweepError(stats)
+    return stats
 
 
-_POINT_ARRAYS = ("F_m_over_m0", "F", "b_values")
+_POINT_ARRAYS: Tuple[str, ...] = ("F_m_over_m0", "F", "b_values")
 
 
-def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_weights="midpoint",
-            exclude_misses=False, slope_fit="bins", allow_mixed_versions=False, hdf5=None,
-            bootstrap=200, interval=0.68, bootstrap_seed=2009, misses="include",
-            phi_with_misses=False, q_min_M_r=0.013):
+def analyse(results: Union[PathLike, Sequence[PathLike]], model: Optional[str] = None, bins_per_decade: int = 5,
+            min_bins: int = 3, split: float = 0.25, b_weights: str = "midpoint", exclude_misses: bool = False,
+            slope_fit: str = "bins", allow_mixed_versions: bool = False, hdf5: Optional[PathLike] = None,
+            bootstrap: int = 200, interval: float = 0.68, bootstrap_seed: int = 2009, misses: str = "include",
+            phi_with_misses: bool = False, q_min_M_r: float = 0.013, tables: Optional[PathLike] = None) -> Dict[str, Any]:
     """Impact-parameter averages, F(m), the seed's fits (`sand analyse RESULTS.jsonl --json`).
 
     results          a results file (JSON lines) or a list of them (merged without duplicates)
@@ -328,6 +462,10 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     interval         central share of the replicates each interval holds
     bootstrap_seed   seed of the bootstrap draws
     phi_with_misses  count missed collisions in phi_ratio (default: over the hits only)
+    tables           write the recipe tables into this folder (what `sand analyse -o OUT` writes
+                     into OUT/tables: global_*.csv, local_*.csv and ratio_*/ as the shipped
+                     data/recipe names them, so sand.recipe.Recipe(tables=...) can read a
+                     complete set); the files written are listed under 'tables'
 
     Returns the CLI's JSON as a dict (program, inputs, collisions, duplicates, points, per_b),
     with each point's F_m_over_m0 (bin centres [m0]), F (mass fraction per ln m) and b_values as
@@ -340,11 +478,12 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     if model:
         parse_contact_model(model)
     j = _sand.analyse(files, model or "", _count(bins_per_decade, "bins_per_decade", 1), _count(min_bins, "min_bins", 2),
-                      quantity(split, "dimensionless", "split"), b_weights, "exclude" if exclude_misses else misses, slope_fit,
+                      quantity(split, "dimensionless", "split"), _text(b_weights, "b_weights"),
+                      "exclude" if exclude_misses else _text(misses, "misses"), _text(slope_fit, "slope_fit"),
                       bool(allow_mixed_versions), "" if hdf5 is None else _os.fspath(hdf5),
                       _count(bootstrap, "bootstrap", 0), quantity(interval, "dimensionless", "interval"),
                       _count(bootstrap_seed, "bootstrap_seed", 0), bool(phi_with_misses),
-                      quantity(q_min_M_r, "dimensionless", "q_min_M_r"))
+                      quantity(q_min_M_r, "dimensionless", "q_min_M_r"), "" if tables is None else _os.fspath(tables))
     for key, table in (("points", "table"), ("per_b", "table_per_b")):
         for p in j[key]:
             for k in _POINT_ARRAYS:
@@ -353,8 +492,9 @@ def analyse(results, model=None, bins_per_decade=5, min_bins=3, split=0.25, b_we
     return j
 
 
-def growth(results, model=None, bootstrap=1000, interval=0.68, bootstrap_seed=2009, b_weights="midpoint",
-           allow_mixed_versions=False):
+def growth(results: Union[PathLike, Sequence[PathLike]], model: Optional[str] = None, bootstrap: int = 1000,
+           interval: float = 0.68, bootstrap_seed: int = 2009, b_weights: str = "midpoint",
+           allow_mixed_versions: bool = False) -> Dict[str, Any]:
     """Growth efficiency f_gro = (M_largest - M_target) / M_projectile against velocity, averaged
     over b with the seed's area weights, and the growth threshold where it falls through 0, per
     class and contact model (`sand growth RESULTS.jsonl --json`; docs/ice.md).
@@ -376,12 +516,12 @@ def growth(results, model=None, bootstrap=1000, interval=0.68, bootstrap_seed=20
     files = [_need_file(r, "results file") for r in results]
     if model:
         parse_contact_model(model)
-    return _sand.growth(files, model or "", b_weights, _count(bootstrap, "bootstrap", 0),
+    return _sand.growth(files, model or "", _text(b_weights, "b_weights"), _count(bootstrap, "bootstrap", 0),
                         quantity(interval, "dimensionless", "interval"), _count(bootstrap_seed, "bootstrap_seed", 0),
                         bool(allow_mixed_versions))
 
 
-def _columns(points):
+def _columns(points: List[Dict[str, Any]]) -> Dict[str, _np.ndarray]:
     cols = {}
     if not points:
         return cols

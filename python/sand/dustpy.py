@@ -25,22 +25,26 @@ DustPy's r-independent arrays (A, eps, lf_ind, rm_ind, phi). attach() therefore
 Everything is cgs. The module needs only numpy to build and check a mapping (the tests run
 without DustPy); attach() needs an initialised dustpy.Simulation. See docs/dustpy.md.
 """
+from __future__ import annotations
+
 import math as _math
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as _np
 
 from . import recipe as _recipe
+from ._errors import Error
 
 __all__ = ["attach", "Coupling", "Mapping", "RecipeModel", "DustPyModel", "log_grid_edges", "q_nodes"]
 
 
 # --- grid helpers ---------------------------------------------------------------------------
 
-def log_grid_edges(m):
+def log_grid_edges(m: Any) -> _np.ndarray:
     """Bin edges of a log mass grid: geometric midpoints, outer edges half a step out."""
     m = _np.asarray(m, dtype=float)
     if m.ndim != 1 or m.size < 2 or not _np.all(_np.isfinite(m)) or _np.any(m <= 0) or _np.any(_np.diff(m) <= 0):
-        raise ValueError("m: the mass grid must be a 1-d, finite, positive, strictly increasing array of >= 2 bins")
+        raise Error("m: the mass grid must be a 1-d, finite, positive, strictly increasing array of >= 2 bins")
     e = _np.empty(m.size + 1)
     e[1:-1] = _np.sqrt(m[:-1] * m[1:])
     e[0] = m[0] ** 2 / e[1]
@@ -48,7 +52,7 @@ def log_grid_edges(m):
     return e
 
 
-def q_nodes(extra=()):
+def q_nodes(extra: Sequence[float] = ()) -> _np.ndarray:
     """The slopes q (F = dM/dln m ~ m^q) on which the power-law shapes are tabulated: -2 ... 1
     in steps of 0.025, plus DustPy's default 1/6 (gamma = -11/6) and any `extra` slopes, so
     that those are represented exactly. A pair's q is interpolated linearly between its two
@@ -111,23 +115,23 @@ class Mapping:
         self.Z = _np.cumsum(self.mq, axis=1)
 
     @property
-    def nr(self):
+    def nr(self) -> int:
         return self.p_frag.shape[0]
 
     @property
-    def nbytes(self):
+    def nbytes(self) -> int:
         """Bytes held by the per-pair arrays."""
         return sum(x.nbytes for x in (self.p_frag, self.pl_w, self.pl_a, self.pl_t, self.pl_K, self.top_k, self.top_f,
                                       self.self_def))
 
-    def p_frag_matrix(self):
+    def p_frag_matrix(self) -> _np.ndarray:
         """p.frag as DustPy's (Nr, Nm, Nm), symmetric."""
         P = _np.zeros((self.nr, self.nm, self.nm))
         P[:, self.jj, self.ii] = self.p_frag
         P[:, self.ii, self.jj] = self.p_frag
         return P
 
-    def dense(self, r, pairs=None):
+    def dense(self, r: int, pairs: Optional[Any] = None) -> _np.ndarray:
         """F[p, k] of cell r (rows: pairs, or the selected pair indices): the mass fraction of
         m_i + m_j put into bin k by one fragmenting collision. For tests and plots only
         (memory Npairs x Nm)."""
@@ -206,7 +210,7 @@ class Mapping:
             J += _np.einsum("al,lai->li", self.mq[used], R)
         return J
 
-    def mass_balance(self, r):
+    def mass_balance(self, r: int) -> _np.ndarray:
         """Per pair of cell r: |sum_k F[k] - 1| (the fragments hold the pair's mass); 0 for
         pairs that do not fragment there (they stick, DustPy's own machinery)."""
         err = _np.abs(self.dense(r).sum(axis=1) - 1.0)
@@ -271,7 +275,7 @@ class RecipeModel:
     the bins within this many decades below m_i + m_j, its (small) tail below that goes to a
     q = 1 power law (flat dM/dm, the Gaussian's shape far below its mean)."""
 
-    def __init__(self, recipe, window_decades=2.0, force_q=None):
+    def __init__(self, recipe: _recipe.Recipe, window_decades: float = 2.0, force_q: Optional[float] = None) -> None:
         self.recipe = recipe
         self.m0 = recipe.m0
         self.window_decades = float(window_decades)
@@ -279,7 +283,7 @@ class RecipeModel:
         # could hold; used to measure what the per-pair slope changes)
         self.force_q = None if force_q is None else float(force_q)
 
-    def build(self, m, fill, v, mask_cells=None):
+    def build(self, m: Any, fill: Any, v: Any, mask_cells: Optional[Any] = None) -> "Mapping":
         """Mapping for grid m (Nm,), fill (Nr, Nm), relative velocity v (Nr, Nm, Nm) [cm/s]."""
         m = _np.asarray(m, float)
         nm = m.size
@@ -287,7 +291,7 @@ class RecipeModel:
         v = _np.asarray(v, float)
         nr = v.shape[0]
         if v.shape != (nr, nm, nm):
-            raise ValueError(f"v: expected shape (Nr, {nm}, {nm}), got {v.shape}")
+            raise Error(f"v: expected shape (Nr, {nm}, {nm}), got {v.shape}")
         fill = _np.broadcast_to(fill, (nr, nm))
         # DustPy collides nothing in its two boundary cells (and leaves NaN velocities there)
         v = v.copy()
@@ -296,7 +300,7 @@ class RecipeModel:
         bad = ~_np.isfinite(v)
         if _np.any(bad):
             r, j, i = _np.argwhere(bad)[0]
-            raise ValueError(f"v: relative velocity of bins {j}, {i} in cell {r} is {v[r, j, i]} (not finite)")
+            raise Error(f"v: relative velocity of bins {j}, {i} in cell {r} is {v[r, j, i]} (not finite)")
         edges = log_grid_edges(m)
         m0 = self.m0
         k_lo = int(_np.clip(_np.searchsorted(edges, m0, side="right") - 1, 0, nm - 1))
@@ -419,9 +423,10 @@ class DustPyModel:
     remnant m_i - excavated_mass m_j split between two bins (DustPy's coagulation_parameters).
     """
 
-    def __init__(self, v_frag=100.0, slope=-11.0 / 6.0, erosion_mass_ratio=10.0, excavated_mass=1.0, p_frag="dustpy"):
+    def __init__(self, v_frag: Any = 100.0, slope: float = -11.0 / 6.0, erosion_mass_ratio: float = 10.0,
+                 excavated_mass: float = 1.0, p_frag: str = "dustpy") -> None:
         if p_frag not in ("dustpy", "step"):
-            raise ValueError(f"p_frag must be 'dustpy' or 'step', got {p_frag!r}")
+            raise Error(f"p_frag must be 'dustpy' or 'step', got {p_frag!r}")
         self.v_frag = v_frag
         self.slope = float(slope)
         self.erosion_mass_ratio = float(erosion_mass_ratio)
@@ -436,7 +441,7 @@ class DustPyModel:
             pf = (1.5 * x + 1.0) * _np.exp(-1.5 * x)
         return _np.where(v == 0.0, 0.0, pf)
 
-    def build(self, m, fill, v, mask_cells=None):
+    def build(self, m: Any, fill: Any, v: Any, mask_cells: Optional[Any] = None) -> "Mapping":
         m = _np.asarray(m, float)
         nm = m.size
         v = _np.asarray(v, float)
@@ -496,7 +501,7 @@ class Coupling:
     when the velocities or filling factors change by more than refresh_rtol), and the
     replaced updaters. detach() restores DustPy's own."""
 
-    def __init__(self, sim, model, refresh_rtol=1e-3):
+    def __init__(self, sim: Any, model: Any, refresh_rtol: float = 1e-3) -> None:
         self.sim = sim
         self.model = model
         self.refresh_rtol = float(refresh_rtol)
@@ -511,7 +516,7 @@ class Coupling:
         sim = self.sim
         return _np.asarray(sim.grid.m, float), _np.array(sim.dust.fill, float), _np.array(sim.dust.v.rel.tot, float)
 
-    def refresh(self, force=False):
+    def refresh(self, force: bool = False) -> "Mapping":
         """Rebuild the mapping if v.rel.tot or fill moved by more than refresh_rtol since the
         last build (always when force)."""
         m, fill, v = self._inputs()
@@ -586,7 +591,7 @@ class Coupling:
             J = J + Jf
         return J
 
-    def install(self):
+    def install(self) -> None:
         sim = self.sim
         self._saved = (sim.dust.p.frag.updater, sim.dust.S.coag.updater, sim.dust.Sigma.jacobinator)
         sim.dust.p.frag.updater = self.p_frag
@@ -594,7 +599,7 @@ class Coupling:
         sim.dust.Sigma.jacobinator = self.jacobian
         sim.update()
 
-    def detach(self):
+    def detach(self) -> None:
         """Give the simulation back DustPy's own p.frag, S.coag and Jacobian."""
         if self._saved is None:
             return
@@ -606,7 +611,7 @@ class Coupling:
         self._saved = None
         sim.update()
 
-    def report(self):
+    def report(self) -> str:
         """What the mapping does with this grid: bins below one monomer, branches, and the
         share of collisions (weighted by their rate K n_i n_j) outside the tables per axis."""
         mp = self.refresh()
@@ -632,8 +637,9 @@ class Coupling:
         return "\n".join(lines)
 
 
-def attach(sim, tables=None, material="quartz", monomer_radius=None, fill=None, model=None, refresh_rtol=1e-3,
-           window_decades=2.0):
+def attach(sim: Any, tables: Optional[str] = None, material: Any = "quartz", monomer_radius: Optional[Any] = None,
+           fill: Optional[Any] = None, model: Optional[Any] = None, refresh_rtol: float = 1e-3,
+           window_decades: float = 2.0) -> Coupling:
     """Make an initialised dustpy.Simulation run on sand's collision recipe.
 
     From then on every collision of mass bins j <= i at every radius uses the recipe with
@@ -659,16 +665,16 @@ def attach(sim, tables=None, material="quartz", monomer_radius=None, fill=None, 
     """
     for name in ("grid", "dust", "ini"):
         if not hasattr(sim, name):
-            raise ValueError("sim: expected a dustpy.Simulation")
+            raise Error("sim: expected a dustpy.Simulation")
     if getattr(sim.grid, "m", None) is None or getattr(sim.dust, "Sigma", None) is None:
-        raise ValueError("sim: the simulation is not initialised (call sim.initialize() first)")
+        raise Error("sim: the simulation is not initialised (call sim.initialize() first)")
     if model is None:
         rec = _recipe.Recipe(material, tables=tables, monomer_radius=monomer_radius)
         rho = _np.asarray(sim.dust.rhos, float)
         from ._sand import Material
         mat = Material.resolve(material) if isinstance(material, str) else material
         if _np.any(_np.abs(rho - mat.density) > 1e-9 * mat.density):
-            raise ValueError(f"sim.dust.rhos = {rho.min():g}..{rho.max():g} g/cm^3 differs from the density of "
+            raise Error(f"sim.dust.rhos = {rho.min():g}..{rho.max():g} g/cm^3 differs from the density of "
                              f"{mat.name} ({mat.density:g} g/cm^3): set sim.ini.dust.rhoMonomer = {mat.density:g} "
                              f"before sim.initialize()")
         model = RecipeModel(rec, window_decades=window_decades)
@@ -677,7 +683,7 @@ def attach(sim, tables=None, material="quartz", monomer_radius=None, fill=None, 
         f = fill(m) if callable(fill) else fill
         f = _np.broadcast_to(_np.asarray(f, float), sim.dust.fill.shape)
         if not _np.all(_np.isfinite(f)) or _np.any(f <= 0) or _np.any(f > 1):
-            raise ValueError("fill: filling factors must be in (0, 1]")
+            raise Error("fill: filling factors must be in (0, 1]")
         sim.dust.fill[...] = f
     c = Coupling(sim, model, refresh_rtol=refresh_rtol)
     c.install()

@@ -11,31 +11,46 @@ compiled `in_domain` knows only the table rectangle), masses below one monomer o
 (`below_monomer='monomer'`), kernels for DustPy-shaped (Nr, n, n) velocities, and sampling of
 many collisions in one call.
 """
+from __future__ import annotations
+
 import os as _os
 import tempfile as _tempfile
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as _np
 
 from . import _sand
-from ._files import need_file as _need_file
+from ._errors import Error, PathLike, need_file as _need_file
 from ._sand import recipe as _r
 
-write_table = _r.write_table
+#: Numbers, numpy arrays, or strings with a unit ('1e-9g', '3m/s'), broadcast like numpy.
+ArrayLike = Any
 
 
-def read_table(path):
+def write_table(path: PathLike, quantity: str, row_axis: str, rows: ArrayLike, cols: ArrayLike, values: ArrayLike,
+                meta: Optional[Dict[str, Any]] = None, row_scale: str = "log", col_axis: str = "phi_ini",
+                col_scale: str = "linear", unit: str = "1") -> None:
+    """Write a 'sand-recipe-table 1' file (checked as read_table checks it): values[i, j] at
+    rows[i] (an energy axis, e.g. E_over_N_Ebr) and cols[j] (phi_ini); meta: header keys."""
+    _r.write_table(_os.fspath(path), quantity, row_axis, _np.asarray(rows, dtype=float), _np.asarray(cols, dtype=float),
+                   _np.asarray(values, dtype=float), {} if meta is None else dict(meta), row_scale, col_axis,
+                   col_scale, unit)
+
+
+def read_table(path: PathLike) -> Dict[str, Any]:
     """A 'sand-recipe-table 1' file as a dict (rows, cols, values, axes, tolerances); raises
-    FileNotFoundError if there is no such file, ValueError if it is malformed."""
+    sand.MissingFileError (a FileNotFoundError) if there is no such file, sand.Error if it is
+    malformed."""
     return _r.read_table(_need_file(path, "recipe table"))
 
 
-def log_grid_edges(centres):
+def log_grid_edges(centres: ArrayLike) -> _np.ndarray:
     """The bin edges (numpy array, one more than the centres) of log-spaced bin centres [g]."""
     c = _np.asarray(centres, dtype=float).ravel()
     return _np.asarray(_r.log_grid_edges(c.tolist()), dtype=float)
 
 
-def _q(x, dimension, name):
+def _q(x: ArrayLike, dimension: str, name: str) -> ArrayLike:
     """x in cgs: numbers and arrays pass through; a string, or a list of them, may carry a unit
     ('1m/s', '1e-9g') as on the command line."""
     if isinstance(x, str):
@@ -72,7 +87,7 @@ TABLE_SETS = {"seed": "", "sand-n1000": "sand-n1000", "sand-classes": "sand-clas
 TABLE_SIZES = {"seed": 1000, "sand-n1000": 1000, "sand-classes": 200}
 
 
-def _seed_dir():
+def _seed_dir() -> str:
     """The seed's table folder: $SAND_RECIPE_TABLES, the installed copy, or the source tree's."""
     env = _os.environ.get("SAND_RECIPE_TABLES")
     if env:
@@ -82,14 +97,14 @@ def _seed_dir():
         d = _os.path.normpath(_os.path.join(up, "data", "recipe"))
         if _os.path.isfile(_os.path.join(d, "global_q.csv")):
             return d
-    raise ValueError("tables: cannot find the shipped recipe tables (set SAND_RECIPE_TABLES)")
+    raise Error("tables: cannot find the shipped recipe tables (set SAND_RECIPE_TABLES)")
 
 
-def table_dir(tables=None):
+def table_dir(tables: Optional[PathLike] = None) -> str:
     """The folder of a table set: None or 'seed' -> the seed's tables, 'sand-n1000' or
     'sand-classes' -> sand's own (data/recipe/<name>), anything else must be a folder holding the
     seven tables.
-    Raises ValueError naming the problem."""
+    Raises sand.Error naming the problem."""
     if tables is None or tables == "" or tables == "seed":
         return _seed_dir()
     tables = _os.fspath(tables)
@@ -98,10 +113,10 @@ def table_dir(tables=None):
     else:
         d = tables
     if not _os.path.isdir(d):
-        raise ValueError(f"tables: {tables!r} is neither a shipped set ({', '.join(TABLE_SETS)}) nor a folder")
+        raise Error(f"tables: {tables!r} is neither a shipped set ({', '.join(TABLE_SETS)}) nor a folder")
     missing = [n for n in TABLE_NAMES if not _os.path.isfile(_os.path.join(d, n + ".csv"))]
     if missing:
-        raise ValueError(f"tables: folder {d} lacks {', '.join(m + '.csv' for m in missing)}")
+        raise Error(f"tables: folder {d} lacks {', '.join(m + '.csv' for m in missing)}")
     return d
 
 
@@ -116,11 +131,11 @@ def _material_spec(material, monomer_radius):
     elif isinstance(material, Material):
         mat = material
     else:
-        raise ValueError(f"material: expected 'quartz', 'ice', a .toml path or a sand.Material, got {material!r}")
+        raise Error(f"material: expected 'quartz', 'ice', a .toml path or a sand.Material, got {material!r}")
     if monomer_radius is not None:
         r0 = float(_q(monomer_radius, "length", "monomer_radius"))
         if not _np.isfinite(r0) or r0 <= 0:
-            raise ValueError(f"monomer_radius must be a finite radius > 0 cm, got {monomer_radius!r}")
+            raise Error(f"monomer_radius must be a finite radius > 0 cm, got {monomer_radius!r}")
         mat.radius = r0
     mat.validate()
     f = _tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
@@ -146,8 +161,14 @@ class Recipe(_r.Recipe):
     seed's hit-and-stick / local / global rule always).
     """
 
-    def __init__(self, material="quartz", tables=None, monomer_radius=None, size_monomers=None, size_factor=2.0,
-                 branch="auto"):
+    tables_name: str
+    tables_dir: str
+    size_monomers: Optional[int]
+    size_factor: float
+
+    def __init__(self, material: Any = "quartz", tables: Optional[PathLike] = None,
+                 monomer_radius: Optional[Union[float, str]] = None, size_monomers: Optional[int] = None,
+                 size_factor: float = 2.0, branch: str = "auto") -> None:
         spec, mat = _material_spec(material, monomer_radius)
         d = table_dir(tables)
         try:
@@ -162,7 +183,7 @@ class Recipe(_r.Recipe):
             size_monomers = TABLE_SIZES.get(self.tables_name)
         self.size_monomers = size_monomers
         if not (float(size_factor) >= 1.0):
-            raise ValueError(f"size_factor must be >= 1, got {size_factor!r}")
+            raise Error(f"size_factor must be >= 1, got {size_factor!r}")
         self.size_factor = float(size_factor)
         self._axes = None
 
@@ -174,13 +195,14 @@ class Recipe(_r.Recipe):
         if below_monomer == "error":
             return m1, m2, None
         if below_monomer != "monomer":
-            raise ValueError(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
+            raise Error(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
         m1 = _np.asarray(m1, dtype=float)
         m2 = _np.asarray(m2, dtype=float)
         low = (m1 < self.m0) | (m2 < self.m0)
         return _np.maximum(m1, self.m0), _np.maximum(m2, self.m0), low
 
-    def evaluate(self, m1, m2, phi1, phi2, v, below_monomer="error"):
+    def evaluate(self, m1: ArrayLike, m2: ArrayLike, phi1: ArrayLike, phi2: ArrayLike, v: ArrayLike,
+                 below_monomer: str = "error") -> Dict[str, _np.ndarray]:
         """The recipe for each collision (inputs broadcast like numpy): dict of arrays (see
         docs/recipe.md). below_monomer='monomer' evaluates a mass below one monomer as one
         monomer and adds the key 'below_monomer' (True where a mass was raised). Scalars in give
@@ -193,7 +215,8 @@ class Recipe(_r.Recipe):
             out["below_monomer"] = _np.broadcast_to(low, out["E"].shape).copy()
         return _scalar_shape(out, args)
 
-    def bin_masses(self, m1, m2, phi1, phi2, v, edges, below_monomer="error"):
+    def bin_masses(self, m1: ArrayLike, m2: ArrayLike, phi1: ArrayLike, phi2: ArrayLike, v: ArrayLike,
+                   edges: ArrayLike, below_monomer: str = "error") -> _np.ndarray:
         """Mass [g] of each outcome in each bin between edges, shape (..., len(edges)-1).
         Memory is 8 bytes x collisions x bins (DustPy's 120 bins at 20 cells: 20 x 120^2 x 120
         x 8 = 276 MB): for whole disks use sand.dustpy's compact mapping instead."""
@@ -201,7 +224,8 @@ class Recipe(_r.Recipe):
         a, b, low = self._masses(m1, m2, below_monomer)
         return super().bin_masses(a, b, phi1, phi2, v, _np.asarray(edges, dtype=float))
 
-    def kernel(self, m_grid, phi, v, below_monomer="error"):
+    def kernel(self, m_grid: ArrayLike, phi: ArrayLike, v: ArrayLike,
+               below_monomer: str = "error") -> Tuple[_np.ndarray, _np.ndarray, _np.ndarray]:
         """(K, branch, in_domain) on log-spaced bin centres m_grid; phi scalar or one per bin,
         v scalar or (n, n) [cm/s]. A DustPy-shaped v (Nr, n, n) (with phi scalar, (n,) or
         (Nr, n)) gives K (Nr, n, n, n), branch and in_domain (Nr, n, n). below_monomer='monomer'
@@ -213,11 +237,11 @@ class Recipe(_r.Recipe):
         if below_monomer == "monomer":
             m_eval = _np.maximum(m_grid, self.m0)
         elif below_monomer != "error":
-            raise ValueError(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
+            raise Error(f"below_monomer must be 'error' or 'monomer', got {below_monomer!r}")
         if v.ndim == 3:
             n = m_grid.size
             if v.shape[1:] != (n, n):
-                raise ValueError(f"v must have shape (Nr, {n}, {n}), got {v.shape}")
+                raise Error(f"v must have shape (Nr, {n}, {n}), got {v.shape}")
             phis = _np.broadcast_to(phi if phi.ndim == 2 else phi.reshape(1, -1) if phi.ndim == 1 else phi,
                                     (v.shape[0], n) if phi.ndim else ())
             out = [self._kernel_one(m_grid, m_eval, phis[r] if phi.ndim else phi, v[r]) for r in range(v.shape[0])]
@@ -247,7 +271,8 @@ class Recipe(_r.Recipe):
             self._axes = {n: read_table(_os.path.join(self.tables_dir, n + ".csv")) for n in TABLE_NAMES}
         return self._axes
 
-    def validity(self, m1, m2, phi1, phi2, v, below_monomer="error"):
+    def validity(self, m1: ArrayLike, m2: ArrayLike, phi1: ArrayLike, phi2: ArrayLike, v: ArrayLike,
+                 below_monomer: str = "error") -> Dict[str, _np.ndarray]:
         """Which axis of the recipe each collision leaves (inputs broadcast like numpy).
 
         Returns a dict of bool arrays, True where the collision is outside the tables on that
@@ -294,7 +319,7 @@ class Recipe(_r.Recipe):
         f["branch"] = br
         return _scalar_shape(f, args)
 
-    def validity_summary(self, flags, weights=None):
+    def validity_summary(self, flags: Dict[str, _np.ndarray], weights: Optional[ArrayLike] = None) -> str:
         """One line per axis: the share of collisions (or of `weights`, e.g. collision rates)
         flagged on it, from a validity() dict."""
         w = _np.ones(flags["any"].shape) if weights is None else _np.broadcast_to(_np.asarray(weights, float), flags["any"].shape)
@@ -307,12 +332,14 @@ class Recipe(_r.Recipe):
 
     # --- sampling ----------------------------------------------------------------------------
 
-    def sample(self, m1, m2, phi1, phi2, v, seed=1):
+    def sample(self, m1: Union[float, str], m2: Union[float, str], phi1: Union[float, str], phi2: Union[float, str],
+               v: Union[float, str], seed: int = 1) -> Dict[str, Any]:
         """Fragments of one collision (scalars; a string may carry a unit): dict with monomers,
         phi, component and branch."""
         return super().sample(*_inputs(m1, m2, phi1, phi2, v), seed=seed)
 
-    def sample_many(self, m1, m2, phi1, phi2, v, seed=1):
+    def sample_many(self, m1: ArrayLike, m2: ArrayLike, phi1: ArrayLike, phi2: ArrayLike, v: ArrayLike,
+                    seed: int = 1) -> Dict[str, _np.ndarray]:
         """Fragments of many collisions in one call (inputs broadcast like numpy; collision k
         uses seed + k, so each is reproducible on its own). Returns a dict of flat arrays:
         collision (index into the flattened inputs), monomers, phi, component, and branch

@@ -97,16 +97,16 @@ def test_generate_is_reproducible_and_measured_like_numpy():
     assert not np.array_equal(a.positions, c.positions)
     m = sand.measure(a)
     x, r = a.positions, a.radius
-    assert m["N"] == 60
+    assert m["n"] == 60
     rg = np.sqrt(((x - x.mean(axis=0)) ** 2).sum(axis=1).mean())
-    assert m["R_g"] == pytest.approx(rg, rel=1e-12)
+    assert m["r_g"] == pytest.approx(rg, rel=1e-12)
     # tpca holds N = kf (R_g / a)^df exactly (point-mass convention)
     assert 60 == pytest.approx(1.3 * (rg / r) ** 1.8, rel=1e-6)
     d = pair_distances(x)
     touching = (d <= 2 * r * (1 + 1e-6)).sum() - 60
     assert m["coordination"] == pytest.approx(touching / 60, rel=1e-12)
-    assert m["phi_sigma"] == pytest.approx(60 * (r / m["R_sigma"]) ** 3, rel=1e-12)
-    assert m["R_out"] >= np.max(np.linalg.norm(x - x.mean(axis=0), axis=1))
+    assert m["phi_sigma"] == pytest.approx(60 * (r / m["r_sigma"]) ** 3, rel=1e-12)
+    assert m["r_out"] >= np.max(np.linalg.norm(x - x.mean(axis=0), axis=1))
     # a bare array with its radius gives the same; the seed turns the directions only
     m2 = sand.measure(x, radius=r)
     assert m2["phi_sigma"] == m["phi_sigma"]
@@ -126,8 +126,8 @@ def test_xyz_roundtrip_and_errors(tmp_path):
     if SAND and os.path.exists(SAND):
         j = cli_json("measure", str(p), "--json")
         m = sand.measure(b)
-        assert j["n"] == m["N"] and j["phi_sigma"] == pytest.approx(m["phi_sigma"], rel=1e-12)
-        assert j["r_g"] == pytest.approx(m["R_g"], rel=1e-12)
+        assert j["n"] == m["n"] and j["phi_sigma"] == pytest.approx(m["phi_sigma"], rel=1e-12)
+        assert j["r_g"] == pytest.approx(m["r_g"], rel=1e-12)
     bad = tmp_path / "bad.xyz"
     bad.write_text(p.read_text().replace("Si", "Si nan", 1))
     with pytest.raises(ValueError, match="bad.xyz"):
@@ -155,7 +155,7 @@ def test_ase_roundtrip():
     b = sand.from_ase(atoms)
     np.testing.assert_allclose(b.positions, a.positions, rtol=1e-14)
     assert b.radius == a.radius
-    assert sand.measure(atoms)["N"] == 12  # ase.Atoms accepted directly
+    assert sand.measure(atoms)["n"] == 12  # ase.Atoms accepted directly
 
 
 # --- collisions ------------------------------------------------------------------------------

@@ -1,5 +1,5 @@
-// The collision recipe of Paszun & Dominik 2009 on numpy arrays, bound into a module (sand.recipe,
-// and the compatibility module sand_recipe).
+// The collision recipe of Paszun & Dominik 2009 on numpy arrays, bound into a module (sand._sand.recipe,
+// which sand.recipe wraps, and the compatibility module sand_recipe).
 // Every call takes arrays (or scalars; they broadcast like numpy) and returns arrays, so a
 // coagulation code evaluates a whole kernel grid in one call. Units are cgs (g, cm/s).
 #include <pybind11/numpy.h>
@@ -44,10 +44,21 @@ Inputs broadcast(const std::vector<py::object>& xs) {
   return in;
 }
 
+/// The seed's tables when none are named: the package's sand.recipe.table_dir() ($SAND_RECIPE_TABLES,
+/// else the copy installed with the package, else the source tree's), the same folder for
+/// sand.recipe and sand_recipe; the library's default where the package cannot be imported.
+std::string default_tables() {
+  try {
+    return py::module_::import("sand.recipe").attr("table_dir")().cast<std::string>();
+  } catch (const py::error_already_set&) {
+    return sr::default_table_dir();
+  }
+}
+
 class PyRecipe {
  public:
   PyRecipe(const std::string& material, const std::string& tables, const std::string& branch)
-      : r_(sand::Material::resolve(material), tables.empty() ? sr::default_table_dir() : tables,
+      : r_(sand::Material::resolve(material), tables.empty() ? default_tables() : tables,
            sr::parse_branch_rule(branch, "branch")) {}
 
   py::dict evaluate(py::object m1, py::object m2, py::object phi1, py::object phi2, py::object v) const {
