@@ -24,8 +24,10 @@ target_include_directories(sand_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sand_python PRIVATE sand::study sand::collision sand::render sand::aggregate sand::physics
                                           sand::recipe sand::core)
 
-# The pure-Python part, copied next to the module (configure_file re-copies an edited file).
-file(GLOB _sand_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.py)
+# The pure-Python part, the module's stubs and the py.typed marker (PEP 561), copied next to the
+# module (configure_file re-copies an edited file).
+file(GLOB _sand_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.py ${CMAKE_CURRENT_SOURCE_DIR}/sand/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/sand/py.typed)
 foreach(f ${_sand_py})
   get_filename_component(name ${f} NAME)
   configure_file(${f} ${CMAKE_BINARY_DIR}/python/sand/${name} COPYONLY)
