@@ -3,6 +3,7 @@
 # Built into ${CMAKE_BINARY_DIR}/python: use it with PYTHONPATH=<build>/python /usr/bin/python3,
 # or install it into an interpreter's site-packages (a venv, say) with
 #   cmake --install <build> --component python --prefix <venv>
+# or `pip install --no-build-isolation .` (pyproject.toml: its backend installs this component).
 # (SAND_PYTHON_INSTALL_DIR, relative to the prefix, is where the package goes).
 set(SAND_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "site-packages folder, relative to CMAKE_INSTALL_PREFIX, for the Python package")

@@ -1,5 +1,6 @@
-# The `sand` Python package: pytest on the package built into <build>/python, the install into
-# a fresh venv (imported from outside the source tree), and the tutorial at small size.
+# The `sand` Python package: pytest on the package built into <build>/python, the installs into
+# a fresh venv by CMake and by pip (imported from outside the source tree), and the tutorial at
+# small size.
 if(SAND_ENABLE_PYTHON AND TARGET sand_python)
   set(_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SAND_BINARY=$<TARGET_FILE:sand>;SAND_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # test_hdf5.py on its own (python.hdf5), so a build without HDF5 shows it as skipped.
@@ -19,6 +20,12 @@ if(SAND_ENABLE_PYTHON AND TARGET sand_python)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/venv_install.sh ${Python3_EXECUTABLE} ${CMAKE_COMMAND}
                    ${CMAKE_BINARY_DIR})
   set_tests_properties(python.venv_install PROPERTIES LABELS "python" TIMEOUT 120)
+  # pip install --no-build-isolation . through pyproject.toml's backend, packaging this build's
+  # module (reuse-build); scripts/check-pip-install does the full build from a fresh clone.
+  add_test(NAME python.pip_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR})
+  set_tests_properties(python.pip_install PROPERTIES LABELS "python" TIMEOUT 300)
 
   if(EXISTS ${PROJECT_SOURCE_DIR}/examples/tutorial.py)
     add_test(NAME python.tutorial
@@ -37,7 +44,7 @@ if(SAND_ENABLE_PYTHON AND TARGET sand_python)
 endif()
 
 if(NOT (SAND_ENABLE_PYTHON AND TARGET sand_python))
-  foreach(t python.pytest python.hdf5 python.venv_install python.tutorial python.dustpy)
+  foreach(t python.pytest python.hdf5 python.venv_install python.pip_install python.tutorial python.dustpy)
     sand_skipped_test(${t} "python" "${SAND_PYTHON_SKIP_REASON}")
   endforeach()
 endif()
