@@ -109,13 +109,15 @@ void bind_physics(py::module_& m) {
         x.validate();
         const auto e = sand::physics::model_energies(sand::physics::parse_contact_model(n, "model"), sand::derive(x));
         py::dict d;
-        d["first_contact"] = e.first_contact;
+        // the keys of a collision record's "model" (collision.cpp)
+        d["first_contact_energy"] = e.first_contact;
         d["every_contact"] = e.every_contact;
-        d["break_extra"] = e.break_extra;
+        d["break_extra_energy"] = e.break_extra;
         d["units"] = "erg";
         return d;
       },
-      py::arg("model"), py::arg("material"), "the energies a preset charges for one material [erg]");
+      py::arg("model"), py::arg("material"),
+      "the energies a preset charges for one material [erg], under the keys of a record's 'model'");
   m.def("validation_names", [] { return sand::physics::validation_names(); },
         "the physics validations, in the order 'all' runs them (sand validate --list)");
   m.def("validate", &validate_py, py::arg("names"), py::arg("model"), py::arg("break_cost"), py::arg("first_contact"),

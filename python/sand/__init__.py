@@ -132,12 +132,18 @@ class _Keys(dict):
     """A result dict whose keys are the command line's; an older key (N, R_sigma, ...) says its
     new name in the KeyError."""
 
-    _renamed = {"N": "n", "R_sigma": "r_sigma", "R_out": "r_out", "R_g": "r_g"}
+    def __init__(self, d: Dict[str, Any], renamed: Dict[str, str], where: str) -> None:
+        super().__init__(d)
+        self._renamed, self._where = renamed, where
 
     def __missing__(self, key: Any) -> Any:
         if key in self._renamed:
-            raise KeyError(f"{key!r}: the key is now {self._renamed[key]!r}, as `sand measure --json` names it")
+            raise KeyError(f"{key!r}: the key is now {self._renamed[key]!r}, as {self._where} names it")
         raise KeyError(key)
+
+
+_MEASURE_RENAMED = {"N": "n", "R_sigma": "r_sigma", "R_out": "r_out", "R_g": "r_g"}
+_ENERGIES_RENAMED = {"first_contact": "first_contact_energy", "break_extra": "break_extra_energy"}
 
 
 # --- materials, contact models, validations ---------------------------------------------------
@@ -152,9 +158,11 @@ def contact_models() -> List[Dict[str, Any]]:
 
 
 def model_energies(model: str, material: Union[str, PathLike, Material] = "quartz") -> Dict[str, Any]:
-    """The energies a contact-model preset charges for a material [erg]: a dict with
-    first_contact, every_contact, break_extra and units."""
-    return _sand.model_energies(_text(model, "model"), _material(material))
+    """The energies a contact-model preset charges for a material [erg]: a dict under the keys
+    of a collision record's 'model': first_contact_energy, every_contact (whether it is charged
+    at every contact formation), break_extra_energy and units."""
+    return _Keys(_sand.model_energies(_text(model, "model"), _material(material)), _ENERGIES_RENAMED,
+                 "a collision record's 'model'")
 
 
 def validate(names: Union[str, Sequence[str]] = "all", model: str = "pd09",
@@ -257,7 +265,8 @@ def measure(aggregate: AggregateLike, radius: Optional[Union[float, str]] = None
     orientations, pixel_size [cm], units."""
     pos, r, _ = _with_radius(aggregate, radius)
     return _Keys(_sand.measure(pos, r, _count(orientations, "orientations", 1), _text(area, "area"),
-                               quantity(pixel_size, "dimensionless", "pixel_size"), _count(seed, "seed", 0)))
+                               quantity(pixel_size, "dimensionless", "pixel_size"), _count(seed, "seed", 0)),
+                 _MEASURE_RENAMED, "`sand measure --json`")
 
 
 def _vectors(v: Any, name: str) -> List[Tuple[float, float, float]]:

@@ -101,6 +101,16 @@ def test_measure_keys_are_the_cli_keys(tmp_path):
     assert sand.measure(p)["n"] == 30  # a file, as the command takes
 
 
+def test_model_energies_keys_are_the_records():
+    rec = sand.collide("pca:n=3,seed=1", "pca:n=3,seed=2", v=20.0, model="first-contact", arrays=False)
+    e = sand.model_energies("first-contact")
+    block = {k: v for k, v in rec["model"].items() if k not in ("name", "description")}
+    assert e == block, (e, block)
+    assert e["first_contact_energy"] > 0 and e["every_contact"] is False
+    with pytest.raises(KeyError, match="first_contact_energy"):
+        e["first_contact"]
+
+
 # --- sweep: the command's defaults, failures that cannot be missed --------------------------------
 
 def test_sweep_defaults_are_the_cli_defaults(tmp_path):

@@ -75,10 +75,10 @@ def test_contact_models():
     with pytest.raises(ValueError, match="model"):
         sand.parse_contact_model("hertz")
     q = sand.Material.quartz()
-    assert sand.model_energies("jkr")["first_contact"] == 0.0
+    assert sand.model_energies("jkr")["first_contact_energy"] == 0.0
     fc = sand.model_energies("first-contact", q)
     # E_fc = E_br - 0.9355 F_c delta_c (docs/contact-models.md), to the printed digits
-    assert fc["first_contact"] == pytest.approx(q.E_br - 0.9355 * q.F_c * q.delta_c, rel=1e-3)
+    assert fc["first_contact_energy"] == pytest.approx(q.E_br - 0.9355 * q.F_c * q.delta_c, rel=1e-3)
     assert sand.model_energies("first-contact-every")["every_contact"] is True
 
 
