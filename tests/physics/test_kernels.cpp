@@ -9,7 +9,7 @@
 #include "sand/core/quaternion.hpp"
 #include "sand/core/rng.hpp"
 #include "sand/physics/contact_law.hpp"
-#include "sand/physics/first_contact.hpp"
+#include "sand/physics/contact_model.hpp"
 #include "sand/physics/pair_batch.hpp"
 
 #include "pair_batch_check.hpp"
@@ -231,7 +231,7 @@ TEST(FirstContact, ImpulseRemovesTheEnergyAndKeepsMomentum) {
   const double m = 2.4e-12, e_fc = 1.3e-8;
   const Vec3 nc = normalized(Vec3{1, 2, -0.5});
   const Vec3 v1 = -200.0 * nc + Vec3{3, -1, 2}, v2 = Vec3{10, 20, 5};
-  const auto imp = first_contact::apply(v1, v2, nc, m, e_fc);
+  const auto imp = impulse::first_contact(v1, v2, nc, m, e_fc);
   const Vec3 a = v1 + imp.dv1, b = v2 + imp.dv2;
   EXPECT_LT(norm(m * (a + b) - m * (v1 + v2)), 1e-13 * m * 200.0);
   const double ke0 = 0.5 * m * (norm2(v1) + norm2(v2)), ke1 = 0.5 * m * (norm2(a) + norm2(b));
@@ -241,11 +241,11 @@ TEST(FirstContact, ImpulseRemovesTheEnergyAndKeepsMomentum) {
   const Vec3 rel0 = v1 - v2, rel1 = a - b;
   EXPECT_LT(norm((rel0 - dot(rel0, nc) * nc) - (rel1 - dot(rel1, nc) * nc)), 1e-10);
   // Slow approach: the normal relative motion stops, no more than its energy is taken.
-  const auto slow = first_contact::apply(-1.0 * nc, Vec3{}, nc, m, e_fc);
+  const auto slow = impulse::first_contact(-1.0 * nc, Vec3{}, nc, m, e_fc);
   EXPECT_NEAR(slow.dissipated, 0.25 * m * 1.0, 1e-20);
   EXPECT_NEAR(dot(-1.0 * nc + slow.dv1 - slow.dv2, nc), 0.0, 1e-12);
   // Separating pairs are left alone.
-  EXPECT_EQ(first_contact::apply(nc, Vec3{}, nc, m, e_fc).dissipated, 0.0);
+  EXPECT_EQ(impulse::first_contact(nc, Vec3{}, nc, m, e_fc).dissipated, 0.0);
 }
 
 }  // namespace

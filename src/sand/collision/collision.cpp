@@ -70,19 +70,7 @@ nlohmann::json record_header(const CollisionSpec& spec, const SetUp& set, const 
   nlohmann::json out;
   out["program"] = program_info();
   out["material"] = material_json(spec.material);
-  {
-    const physics::ModelEnergies me = physics::model_energies(spec.engine.model, dc, spec.engine.break_cost);
-    out["model"] = {{"name", physics::name(spec.engine.model)},
-                    {"description", physics::describe(spec.engine.model, spec.engine.break_cost)},
-                    {"first_contact_energy", me.first_contact},
-                    {"every_contact", me.every_contact},
-                    {"break_extra_energy", me.break_extra},
-                    {"units", "erg"}};
-    if (spec.engine.model == physics::ContactModel::break_cost) {
-      out["model"]["break_cost"] = spec.engine.break_cost.beta;
-      out["model"]["first_contact"] = spec.engine.break_cost.every ? "every" : "once";
-    }
-  }
+  out["model"] = physics::model_json(spec.engine.model, spec.engine.break_cost, dc);  // its registry row
   out["seed"] = spec.seed;
   out["inputs"] = to_json(spec);
   out["units"] = "cgs: cm, g, s, erg, cm/s";

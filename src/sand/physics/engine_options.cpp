@@ -18,7 +18,7 @@ using I = EngineOption::Id;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool always(const EngineOptions&) { return true; }
-bool with_break_cost(const EngineOptions& e) { return e.model == ContactModel::break_cost; }
+bool with_break_cost(const EngineOptions& e) { return contact_model_info(e.model).family; }
 void no_set(EngineOptions&, double) {}
 
 // One row per member of EngineOptions (break_cost holds two: its beta and first_contact).

@@ -27,7 +27,7 @@ System::System(const Material& material, const EngineOptions& options) : impl_(s
   s.material = material;
   s.dc = derive(material);
   s.opt = options;
-  if (options.model == ContactModel::break_cost) check_break_cost(options.break_cost, "engine");
+  if (contact_model_info(options.model).family) check_break_cost(options.break_cost, "engine");
   s.model = model_energies(options.model, s.dc, options.break_cost);
   if (options.threads < 1) throw Error(fmt::format("engine: threads must be >= 1, got {}", options.threads));
   if (!std::isfinite(options.dt) || options.dt < 0.0)

@@ -41,8 +41,8 @@ struct EnergyBudget {
   double elastic_normal = 0, elastic_rolling = 0, elastic_sliding = 0, elastic_twisting = 0;
   double dissipated_rolling = 0, dissipated_sliding = 0, dissipated_twisting = 0;
   double dissipated_breaking = 0;       // JKR hysteresis: energy lost when contacts break
-  double dissipated_first_contact = 0;  // first-contact loss of the model (first-contact*, break-scaled)
-  double dissipated_breaking_extra = 0; // break cost beyond JKR of the break-scaled model
+  double dissipated_first_contact = 0;  // the contact model's first-contact loss (on_contact_formed)
+  double dissipated_breaking_extra = 0; // the contact model's break cost beyond JKR (on_contact_broken)
   double dissipated_damping = 0;        // optional viscoelastic normal damping
   double dissipated_relaxation = 0;     // artificial velocity damping used only to relax aggregates
   /// Diagnostic, not a channel: event energy (contact_law.hpp) the engine could not yet take
@@ -95,8 +95,8 @@ class System {
   [[nodiscard]] std::size_t contact_count() const;
   [[nodiscard]] std::uint64_t contacts_made() const;    // cumulative since construction
   [[nodiscard]] std::uint64_t contacts_broken() const;  // cumulative since construction
-  /// Breaks that the break-scaled model refused (the pair held less than the break cost and
-  /// was sent back into contact), cumulative; they count in contacts_broken as well.
+  /// Breaks that the contact model refused (the pair held less than the break cost and was
+  /// sent back into contact: on_contact_broken), cumulative; they count in contacts_broken as well.
   [[nodiscard]] std::uint64_t breaks_refused() const;
 
   [[nodiscard]] EnergyBudget energy() const;

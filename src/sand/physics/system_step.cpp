@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "sand/core/error.hpp"
-#include "sand/physics/first_contact.hpp"
+#include "sand/physics/contact_model.hpp"
 #include "sand/physics/system_impl.hpp"
 
 namespace sand::physics {
@@ -201,40 +201,31 @@ void System::Impl::book_tallies() {
         // over and taken at the next events that can pay it (events are processed in pair
         // order by one thread, so this does not depend on the thread count).
         const double want = pairs.event_energy[k] + event_residual;
-        const first_contact::Impulse imp = first_contact::remove_normal_energy(vi, vj, nc, mass, want);
+        const impulse::Impulse imp = impulse::remove_normal_energy(vi, vj, nc, mass, want);
         vi += imp.dv1;
         vj += imp.dv2;
         event_residual = want - imp.dissipated;
       }
+      // The preset's event policy (contact_model.hpp): its velocity changes, booked in the
+      // event's channel.
       if (ev != kCreated) {
         ++broken;
-        if (model.break_extra > 0.0) {
-          // The break costs model.break_extra on top of the JKR hysteresis. A pair whose
-          // separating normal motion holds less cannot pay: its normal motion is reversed (no
-          // energy change, an impulse along n_c), so it falls back into contact and loses the
-          // JKR cycle again -- the contact has not broken (break-scaled, docs/contact-models.md).
-          const double u = dot(vi - vj, nc);
-          if (0.25 * mass * u * u >= model.break_extra && u > 0.0) {
-            const first_contact::Impulse imp = first_contact::remove_normal_energy(vi, vj, nc, mass, model.break_extra);
-            vi += imp.dv1;
-            vj += imp.dv2;
-            dissipated.dissipated_breaking_extra += imp.dissipated;
-          } else {
-            const Vec3 dv = (u > 0.0 ? -u : 0.0) * nc;  // reverse the separating motion
-            vi += dv;
-            vj -= dv;
-            ++refused;
-          }
+        const EventOutcome r = on_contact_broken(model, vi, vj, nc, mass);
+        if (r.kind != EventOutcome::Kind::none) {
+          vi += r.dv1;
+          vj += r.dv2;
         }
+        if (r.kind == EventOutcome::Kind::charged) dissipated.dissipated_breaking_extra += r.dissipated;
+        if (r.kind == EventOutcome::Kind::refused) ++refused;
         continue;
       }
       ++made;
       const bool first = touched.insert(touch_key(i, j));
-      if (model.first_contact > 0.0 && (first || model.every_contact)) {
-        const first_contact::Impulse imp = first_contact::apply(vi, vj, nc, mass, model.first_contact);
-        vi += imp.dv1;
-        vj += imp.dv2;
-        dissipated.dissipated_first_contact += imp.dissipated;
+      const EventOutcome r = on_contact_formed(model, vi, vj, nc, mass, first);
+      if (r.kind == EventOutcome::Kind::charged) {
+        vi += r.dv1;
+        vj += r.dv2;
+        dissipated.dissipated_first_contact += r.dissipated;
       }
     }
   }

@@ -189,8 +189,11 @@ double pair_restitution(const Material& m, double v, ContactModel model, double 
 }
 
 double expected_sticking_energy(const DerivedConstants& d, ContactModel model, const BreakCost& p) {
-  const ModelEnergies e = model_energies(model, d, p);
-  return d.E_cycle_jkr + e.first_contact + e.break_extra;
+  return model_expectations(model, d, p).sticking_energy;
+}
+
+double expected_separation_energy(const DerivedConstants& d, ContactModel model, const BreakCost& p) {
+  return model_expectations(model, d, p).separation_energy;
 }
 
 double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction, const BreakCost& p) {
@@ -225,7 +228,7 @@ bool pair_separates(const Material& m, double e, ContactModel model, double dt_f
 
 double pair_separation_energy(const Material& m, ContactModel model, double dt_fraction, const BreakCost& p) {
   const DerivedConstants d = derive(m);
-  const double guess = d.E_break_jkr + model_energies(model, d, p).break_extra;
+  const double guess = expected_separation_energy(d, model, p);
   double lo = 0.5 * guess, hi = 2.0 * guess;
   if (pair_separates(m, lo, model, dt_fraction, p) || !pair_separates(m, hi, model, dt_fraction, p))
     throw Error("validate breaking: separation energy not bracketed in [0.5, 2] x the expected value");
@@ -242,7 +245,7 @@ std::vector<ValidationResult> validate_sticking(const ValidationOptions& opt) {
   const double v = pair_sticking_velocity(opt.material, opt.model, opt.dt_fraction, opt.break_cost);
   const double expected = std::sqrt(4.0 * expected_sticking_energy(d, opt.model, opt.break_cost) / d.mass);
   out.push_back(make(fmt::format("sticking.velocity[{}]", describe(opt.model, opt.break_cost)), v, expected, "cm/s",
-                     opt.model == ContactModel::jkr ? 0.01 : 0.02));
+                     contact_model_info(opt.model).sticking_tolerance));
   nlohmann::json curve = nlohmann::json::array();
   for (double vm : {0.05, 0.1, 0.13, 0.14, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 3.0, 5.0, 10.0}) {
     curve.push_back({{"v", vm * 100.0},
@@ -258,24 +261,19 @@ std::vector<ValidationResult> validate_sticking(const ValidationOptions& opt) {
 std::vector<ValidationResult> validate_models(const ValidationOptions& opt) {
   const DerivedConstants d = derive(opt.material);
   std::vector<ValidationResult> out;
-  auto check = [&](ContactModel model, const BreakCost& p) {
-    const std::string label = describe(model, p);
-    const double v = pair_sticking_velocity(opt.material, model, opt.dt_fraction, p);
-    out.push_back(make(fmt::format("models.sticking_velocity[{}]", label), v,
-                       std::sqrt(4.0 * expected_sticking_energy(d, model, p) / d.mass), "cm/s",
-                       model == ContactModel::jkr ? 0.01 : 0.02));
-    const double e = pair_separation_energy(opt.material, model, opt.dt_fraction, p);
-    out.push_back(make(fmt::format("models.separation_energy[{}]", label), e,
-                       d.E_break_jkr + model_energies(model, d, p).break_extra, "erg", 0.02));
-    out.back().extra = {{"over_E_br", e / d.E_br}};
-  };
+  // Every row of the registry at each of its parameter points (a family's ends and inside),
+  // against the values the row claims.
   for (const ContactModelInfo& info : contact_models()) {
-    if (info.model == ContactModel::break_cost) {
-      // The family between first-contact(-every) and break-scaled, at its ends and inside.
-      for (const double beta : {0.0, 0.3, 1.0}) check(info.model, BreakCost{beta, true});
-      check(info.model, BreakCost{0.3, false});
-    } else {
-      check(info.model, {});
+    for (const BreakCost& p : info.validated) {
+      const std::string label = describe(info.model, p);
+      const double v = pair_sticking_velocity(opt.material, info.model, opt.dt_fraction, p);
+      out.push_back(make(fmt::format("models.sticking_velocity[{}]", label), v,
+                         std::sqrt(4.0 * expected_sticking_energy(d, info.model, p) / d.mass), "cm/s",
+                         info.sticking_tolerance));
+      const double e = pair_separation_energy(opt.material, info.model, opt.dt_fraction, p);
+      out.push_back(make(fmt::format("models.separation_energy[{}]", label), e,
+                         expected_separation_energy(d, info.model, p), "erg", 0.02));
+      out.back().extra = {{"over_E_br", e / d.E_br}};
     }
   }
   return out;
@@ -343,10 +341,11 @@ std::vector<ValidationResult> validate_breaking(const ValidationOptions& opt) {
   out.back().extra = {{"work_over_Fc_delta_c", work / (d.F_c * d.delta_c)}, {"steps", k}};
   out.push_back(make("breaking.pull_off_force", -f_min, d.F_c, "dyn", 0.01));
   // What the model charges for breaking a contact at rest, from the dynamics: the least kinetic
-  // energy that separates a bonded pair (JKR 1.5426 F_c delta_c; break-scaled E_br).
+  // energy that separates a bonded pair, against the registry's claim (JKR 1.5426 F_c delta_c;
+  // break-scaled E_br).
   const double e_sep = pair_separation_energy(opt.material, opt.model, opt.dt_fraction, opt.break_cost);
   out.push_back(make(fmt::format("breaking.separation_energy[{}]", describe(opt.model, opt.break_cost)), e_sep,
-                     d.E_break_jkr + model_energies(opt.model, d, opt.break_cost).break_extra, "erg", 0.02));
+                     expected_separation_energy(d, opt.model, opt.break_cost), "erg", 0.02));
   out.back().extra = {{"model", describe(opt.model, opt.break_cost)}, {"over_E_br", e_sep / d.E_br}};
   return out;
 }

@@ -6,21 +6,23 @@
 ///  jkr       special points of the JKR curve (equilibrium, touching, force minimum -F_c at
 ///            delta = -0.4807 delta_c, break point -5/9 F_c at -delta_c) and F_c = 3 pi gamma R
 ///  sticking  head-on monomer pair, bisection on v for the sticking threshold of the contact
-///            model: jkr sqrt(4 * 0.9355 F_c delta_c / m0) (0.1326 m/s, 1%); the others
+///            model, against its registry row's claim (contact_model.hpp, ModelExpectations):
+///            jkr sqrt(4 * 0.9355 F_c delta_c / m0) (0.1326 m/s, 1%); the others
 ///            sqrt(4 E_br(scaled) / m0) (1.48 m/s, 2%); plus the restitution curve
 ///  rolling   a monomer rolled kinematically around another until it has turned by 90 degrees
 ///            about its own centre (contact displacement pi R / 2): dissipates E_roll (5%)
 ///  breaking  a pair pulled apart quasi-statically from equilibrium: work 1.5426 F_c delta_c
 ///            (the velocity changes the contact forces cause, not the energy formulas) and
 ///            the largest attraction F_c; and, with the model's losses, the least kinetic
-///            energy that separates a bonded pair at rest: 1.5426 F_c delta_c, or E_br(scaled)
-///            for break-scaled (2%)
+///            energy that separates a bonded pair at rest, against the row's claim: 1.5426 F_c
+///            delta_c, E_br(scaled) for break-scaled, in between for break-cost (2%)
 ///  energy    drift of the total energy of a vibrating 100-monomer cluster with every inelastic
 ///            channel and breaking off (< 1e-6 over 1e5 steps); budget closure of a collision
 ///            with all channels on
 ///  momentum  linear and angular momentum in a collision of two clusters (round-off)
 ///  threads   the same collision on 1 and 2 threads gives bitwise identical positions
-///  models    sticking velocity and separation energy of every contact-model preset
+///  models    sticking velocity and separation energy of every row of the contact-model
+///            registry, at each of its parameter points (ContactModelInfo::validated)
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -79,9 +81,13 @@ struct ValidationOptions {
 /// Sticking threshold of a head-on pair by bisection [cm/s].
 [[nodiscard]] double pair_sticking_velocity(const Material& m, ContactModel model, double dt_fraction,
                                             const BreakCost& p = {});
-/// The energy the model expects a head-on pair to need to bounce, 1/2 mu v_stick^2: the JKR
-/// touch-to-break cycle plus the model's first-contact and break losses [erg].
+/// The energy the model claims a head-on pair needs to bounce, 1/2 mu v_stick^2 (its registry
+/// row's ModelExpectations; the tests check that it is the JKR touch-to-break cycle plus the
+/// model's first-contact and break losses) [erg].
 [[nodiscard]] double expected_sticking_energy(const DerivedConstants& d, ContactModel model, const BreakCost& p = {});
+/// The least kinetic energy the model claims separates a pair bonded at rest [erg].
+[[nodiscard]] double expected_separation_energy(const DerivedConstants& d, ContactModel model,
+                                                const BreakCost& p = {});
 /// Whether a pair bonded at rest at the JKR equilibrium, given relative kinetic energy e [erg]
 /// along the line of centres (apart), ends up separated (no contact, receding).
 [[nodiscard]] bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction,

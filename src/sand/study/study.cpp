@@ -315,7 +315,7 @@ void parse_engine_and_models(const toml::table& root, Ctx& ctx, Study& st, const
       }
     }
     // The break-cost family's parameters (contact_model.hpp), with engine.model = "break-cost" only.
-    const bool family = st.models.size() == 1 && st.models.front() == physics::ContactModel::break_cost;
+    const bool family = st.models.size() == 1 && physics::contact_model_info(st.models.front()).family;
     if (auto v = t->get("break_cost")) {
       if (!family) ctx.fail(*v, "key 'engine.break_cost': needs engine.model = \"break-cost\"");
       const double beta = ctx.quantity(*v, units::Dimension::dimensionless, "engine.break_cost");
