@@ -29,10 +29,12 @@ for f in 0.1 0.05 0.02; do
 done
 echo "--- every contact-model preset: sticking velocity and separation energy"
 "$sand" validate models || status=1
-echo "--- every check with every preset"
-for m in jkr first-contact first-contact-every break-scaled; do
-  if "$sand" validate all --model "$m" > /dev/null; then echo "validate all --model $m: PASS"; else echo "validate all --model $m: FAIL"; status=1; fi
-done
+echo "--- every check with every preset (the registry's, sand models --options: each point of a family too)"
+presets=$("$sand" models --options) || { echo "sand models --options: FAIL"; exit 1; }
+while read -r options; do
+  # shellcheck disable=SC2086  # the options are words
+  if "$sand" validate all $options > /dev/null; then echo "validate all $options: PASS"; else echo "validate all $options: FAIL"; status=1; fi
+done <<< "$presets"
 echo "--- ice (Wada et al. material)"
 "$sand" validate jkr sticking rolling breaking --material ice || status=1
 rm -f "$out"

@@ -35,7 +35,7 @@ TEST(Cli, HelpListsTheSubcommands) {
     if (!first.empty() && first.back() == ',') first.pop_back();  // "analyse, analyze"
     listed.insert(first);
   }
-  for (const char* c : {"demo", "material", "validate", "generate", "measure", "render", "collide", "sweep",
+  for (const char* c : {"demo", "material", "validate", "models", "generate", "measure", "render", "collide", "sweep",
                         "analyse", "growth", "recipe"}) {
     EXPECT_TRUE(listed.count(c)) << c << " not listed under Subcommands:\n" << r.out;
     EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;

@@ -56,6 +56,9 @@ TEST(CliLimits, BadCommandLinesGiveOneLineAndExitOne) {
       {"validate energy --dt-fraction 0", "--dt-fraction"},
       {"validate energy --seed -1", "--seed"},
       {"validate energy --seed 18446744073709551616", "--seed"},
+      // models
+      {"models --material granite", "granite"},
+      {"models --json --no-such-option", "--no-such-option"},
       // collide and demo (collide_common.cpp)
       {pair + "--max-time -1", "--max-time"},
       {pair + "--max-time 0", "--max-time"},

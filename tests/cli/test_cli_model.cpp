@@ -12,6 +12,8 @@
 #include <vector>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 sand_test::CliResult run_sand(const std::string& args) { return sand_test::run_sand(args, 120); }
@@ -79,9 +81,53 @@ TEST(CliModel, MaterialTakesAPresetOrAFileEverywhere) {
   EXPECT_NE(bad.out.find("unknown material 'granite'"), std::string::npos) << bad.out;
 }
 
+// The presets as `sand models --json` lists them from the registry (physics/contact_model.hpp).
+struct Listed {
+  std::vector<std::string> names, descriptions, options;
+};
+Listed listed_models() {
+  const auto r = run_sand("models --json");
+  EXPECT_EQ(r.code, 0) << r.out;
+  Listed l;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const auto& m : j.at("models")) {
+    l.names.push_back(m.at("name"));
+    for (const auto& p : m.at("points")) {
+      l.descriptions.push_back(p.at("description"));
+      l.options.push_back(p.at("command_line"));
+    }
+  }
+  return l;
+}
+
 TEST(CliModel, ValidateModelsChecksEveryPreset) {
+  const Listed l = listed_models();
+  ASSERT_GE(l.names.size(), 5u);
   const auto r = run_sand("validate models");
   EXPECT_EQ(r.code, 0) << r.out;
-  for (const char* m : {"jkr", "first-contact]", "first-contact-every", "break-scaled"})
-    EXPECT_NE(r.out.find(std::string("sticking_velocity[") + m), std::string::npos) << m;
+  for (const std::string& d : l.descriptions) {
+    EXPECT_NE(r.out.find("sticking_velocity[" + d + "]"), std::string::npos) << d;
+    EXPECT_NE(r.out.find("separation_energy[" + d + "]"), std::string::npos) << d;
+  }
+}
+
+TEST(CliModel, ModelsListsThePresetsAndTheirOptionsRun) {
+  const Listed l = listed_models();
+  for (const char* m : {"jkr", "first-contact", "first-contact-every", "break-scaled", "break-cost"})
+    EXPECT_NE(std::find(l.names.begin(), l.names.end(), m), l.names.end()) << m;
+  const auto text = run_sand("models --material ice");
+  ASSERT_EQ(text.code, 0) << text.out;
+  EXPECT_NE(text.out.find("Material ice"), std::string::npos) << text.out;
+  for (const std::string& d : l.descriptions) EXPECT_NE(text.out.find(d), std::string::npos) << d;
+  // --options: one line per point, each a set of options collide takes and names in its output.
+  const auto opts = run_sand("models --options");
+  ASSERT_EQ(opts.code, 0) << opts.out;
+  std::string expected;
+  for (const std::string& o : l.options) expected += o + "\n";
+  EXPECT_EQ(opts.out, expected);
+  for (std::size_t k = 0; k < l.options.size(); ++k) {
+    const auto c = run_sand("collide pca:n=3,seed=1 pca:n=3,seed=2 --v 3m/s " + l.options[k]);
+    EXPECT_EQ(c.code, 0) << l.options[k] << "\n" << c.out;
+    EXPECT_NE(c.out.find("contact model: " + l.descriptions[k]), std::string::npos) << c.out;
+  }
 }

@@ -8,6 +8,7 @@ namespace sand::cli {
 
 void register_material(CLI::App& app);
 void register_validate(CLI::App& app);
+void register_models(CLI::App& app);
 void register_generate(CLI::App& app);
 void register_measure(CLI::App& app);
 void register_render(CLI::App& app);

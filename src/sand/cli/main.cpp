@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   sand::cli::register_demo(app);
   sand::cli::register_material(app);
   sand::cli::register_validate(app);
+  sand::cli::register_models(app);
   sand::cli::register_generate(app);
   sand::cli::register_measure(app);
   sand::cli::register_render(app);
