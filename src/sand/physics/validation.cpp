@@ -449,6 +449,7 @@ std::vector<ValidationResult> validate_momentum(const ValidationOptions& opt) {
   EngineOptions eo;
   eo.dt_fraction = opt.dt_fraction;
   eo.model = opt.model;
+  eo.break_cost = opt.break_cost;
   const double v = 200.0;
   System s = make_collision(opt.material, eo, opt.cluster_size / 2, v, 0.4, opt.seed);
   // Give the bodies spin too.
@@ -472,6 +473,7 @@ std::vector<ValidationResult> validate_threads(const ValidationOptions& opt) {
     EngineOptions eo;
     eo.dt_fraction = opt.dt_fraction;
     eo.model = opt.model;
+    eo.break_cost = opt.break_cost;
     eo.threads = threads;
     System s = make_collision(opt.material, eo, opt.cluster_size / 2, 200.0, 0.3, opt.seed);
     s.run(static_cast<std::uint64_t>(200.0 / opt.dt_fraction));
