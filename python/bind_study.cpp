@@ -73,38 +73,12 @@ py::dict sweep_py(const std::string& study_path, const std::string& out, int job
   return d;
 }
 
-std::vector<json> read_records(const std::vector<std::string>& inputs, std::string* study_name) {
-  std::vector<json> records;
-  for (const auto& in : inputs)
-    for (auto& r : sand::study::read_results(in)) {
-      if (study_name && study_name->empty() && r.contains("task")) *study_name = r["task"].value("study", std::string());
-      records.push_back(std::move(r));
-    }
-  if (records.empty()) throw sand::Error(fmt::format("'{}': no results yet", inputs.front()));
-  return records;
-}
-
-void check_bootstrap(int bootstrap, double interval_level) {
-  if (bootstrap < 0 || bootstrap > 100000)
-    throw sand::Error(fmt::format("bootstrap must be in [0, 100000], got {}", bootstrap));
-  if (!(interval_level >= 0.01 && interval_level <= 0.999))
-    throw sand::Error(fmt::format("interval must be in [0.01, 0.999], got {}", interval_level));
-}
-
 // The same JSON as `sand analyse --json` (src/sand/cli/cmd_analyse.cpp); with `tables`, the recipe
 // tables `sand analyse -o OUT` writes into OUT/tables are written there (listed under "tables").
 py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& model, int bins_per_decade, int min_bins,
                     double split, const std::string& b_weights, const std::string& misses, const std::string& slope_fit,
                     bool allow_mixed_versions, const std::string& hdf5, int bootstrap, double interval_level,
                     std::uint64_t bootstrap_seed, bool phi_with_misses, double q_min_M_r, const std::string& tables) {
-  // The ranges of the command's options (cmd_analyse.cpp), named as the arguments.
-  if (inputs.empty()) throw sand::Error("results: give at least one results file");
-  if (!(q_min_M_r >= 0 && q_min_M_r <= 1e6)) throw sand::Error(fmt::format("q_min_M_r must be in [0, 1e6], got {}", q_min_M_r));
-  if (bins_per_decade < 1 || bins_per_decade > 100)
-    throw sand::Error(fmt::format("bins_per_decade must be in [1, 100], got {}", bins_per_decade));
-  if (min_bins < 2 || min_bins > 1000) throw sand::Error(fmt::format("min_bins must be in [2, 1000], got {}", min_bins));
-  if (!(split >= 0 && split <= 1)) throw sand::Error(fmt::format("split must be in [0, 1], got {}", split));
-  check_bootstrap(bootstrap, interval_level);
   sand::analysis::FitOptions o;
   o.bins_per_decade = bins_per_decade;
   o.min_bins = min_bins;
@@ -119,11 +93,12 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
   o.phi_of_hits_only = !phi_with_misses;
   o.slope_fit = sand::analysis::parse_slope_fit(slope_fit, "slope_fit");
   o.b_scheme = sand::analysis::parse_b_weights(b_weights, "b_weights");
+  sand::analysis::check_fit_options(o);  // the ranges, before any file is read (the library's, as the CLI's)
   json j;
   {
     py::gil_scoped_release release;
     std::string study_name;
-    const std::vector<json> records = read_records(inputs, &study_name);
+    const std::vector<json> records = sand::study::read_results(inputs, &study_name);
     const sand::analysis::Analysis an = sand::analysis::analyse(records, o);
     j = sand::analysis::analysis_json(an, o, inputs, study_name, sand::program_info());
     if (!hdf5.empty()) sand::analysis::write_analysis_hdf5(hdf5, j, an);
@@ -138,8 +113,6 @@ py::dict analyse_py(const std::vector<std::string>& inputs, const std::string& m
 // The same JSON as `sand growth --json` (src/sand/cli/cmd_growth.cpp).
 py::dict growth_py(const std::vector<std::string>& inputs, const std::string& model, const std::string& b_weights, int bootstrap,
                    double interval_level, std::uint64_t bootstrap_seed, bool allow_mixed_versions) {
-  if (inputs.empty()) throw sand::Error("results: give at least one results file");
-  check_bootstrap(bootstrap, interval_level);
   sand::analysis::GrowthOptions o;
   o.model = model;
   o.b_scheme = sand::analysis::parse_b_weights(b_weights, "b_weights");
@@ -147,10 +120,11 @@ py::dict growth_py(const std::vector<std::string>& inputs, const std::string& mo
   o.interval_level = interval_level;
   o.bootstrap_seed = bootstrap_seed;
   o.allow_mixed_versions = allow_mixed_versions;
+  sand::analysis::check_growth_options(o);
   json j;
   {
     py::gil_scoped_release release;
-    const std::vector<json> records = read_records(inputs, nullptr);
+    const std::vector<json> records = sand::study::read_results(inputs);
     std::size_t duplicates = 0;
     j = sand::analysis::growth_json(sand::analysis::growth_curves(sand::analysis::unique_collisions(records, &duplicates), o), o);
     j["program"] = sand::program_info();

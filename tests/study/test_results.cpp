@@ -181,3 +181,30 @@ TEST(CommittedResults, CalibrationStudyParsesAndSupportsTheDefault) {
   EXPECT_GT(largest_head_on("break-scaled"), 0.5);
   EXPECT_LT(largest_head_on("first-contact"), 0.1);
 }
+
+// Several files for the analysis: in order, the study named by the first record that has one,
+// one-line errors for no files and for files without records.
+TEST(Results, SeveralFilesInOrderWithTheirStudyName) {
+  const std::string a = tmp_path("several_a.jsonl"), b = tmp_path("several_b.jsonl"), e = tmp_path("several_e.jsonl");
+  std::ofstream(a) << R"({"x":1})" "\n" R"({"task":{"id":"t1","study":"first"},"x":2})" "\n";
+  std::ofstream(b) << R"({"task":{"id":"t2","study":"second"},"x":3})" "\n";
+  std::ofstream(e) << "";
+  std::string study;
+  const auto records = sand::study::read_results(std::vector<std::string>{a, b}, &study);
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0]["x"], 1);
+  EXPECT_EQ(records[2]["x"], 3);
+  EXPECT_EQ(study, "first");
+  EXPECT_EQ(sand::study::read_results(std::vector<std::string>{b, a}, &study).size(), 3u);
+  EXPECT_EQ(study, "first");  // already named: kept
+  std::string fresh;
+  (void)sand::study::read_results(std::vector<std::string>{b, a}, &fresh);
+  EXPECT_EQ(fresh, "second");
+  EXPECT_THROW((void)sand::study::read_results(std::vector<std::string>{}), sand::Error);
+  try {
+    (void)sand::study::read_results(std::vector<std::string>{e});
+    FAIL() << "an empty results file must be refused";
+  } catch (const sand::Error& err) {
+    EXPECT_NE(std::string(err.what()).find("no results yet"), std::string::npos) << err.what();
+  }
+}

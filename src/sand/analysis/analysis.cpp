@@ -75,7 +75,23 @@ const char* misses_name(FitOptions::Misses m) {
   return m == FitOptions::Misses::include ? "include" : m == FitOptions::Misses::exclude ? "exclude" : "exclude-local";
 }
 
+void check_limit(const OptionLimit& limit, double value) {
+  if (!(value >= limit.lo && value <= limit.hi))
+    throw Error(fmt::format("{} must be in [{:g}, {:g}], got {:g}", limit.name, limit.lo, limit.hi, value));
+}
+
+void check_fit_options(const FitOptions& o) {
+  check_limit(limits::bins_per_decade, o.bins_per_decade);
+  check_limit(limits::min_bins, o.min_bins);
+  check_limit(limits::q_min_M_r, o.q_min_M_r);
+  check_limit(limits::split, o.split);
+  check_limit(limits::bootstrap, o.bootstrap);
+  check_limit(limits::interval_level, o.interval_level);
+  check_limit(limits::bootstrap_seed, static_cast<double>(o.bootstrap_seed));
+}
+
 Analysis analyse(const std::vector<nlohmann::json>& records, const FitOptions& o) {
+  check_fit_options(o);
   Analysis a;
   std::vector<Collision> cs;
   std::set<std::string> ids;

@@ -149,6 +149,28 @@ struct FitOptions {
   std::uint64_t bootstrap_seed = 2009;    // replicates are reproducible for a seed
 };
 
+/// The accepted range of a numeric analysis option, one place for every front end: the library
+/// checks it (check_fit_options, check_growth_options), the command line builds its validators
+/// and help from it, Python passes its arguments through. `name` is the option's name in the
+/// library and in Python; the command line spells it as its flag.
+struct OptionLimit {
+  std::string_view name;
+  double lo, hi;
+};
+namespace limits {
+inline constexpr OptionLimit bins_per_decade{"bins_per_decade", 1, 100};
+inline constexpr OptionLimit min_bins{"min_bins", 2, 1000};
+inline constexpr OptionLimit q_min_M_r{"q_min_M_r", 0, 1e6};
+inline constexpr OptionLimit split{"split", 0, 1};
+inline constexpr OptionLimit bootstrap{"bootstrap", 0, 100000};
+inline constexpr OptionLimit interval_level{"interval", 0.01, 0.999};
+inline constexpr OptionLimit bootstrap_seed{"bootstrap_seed", 0, 1e12};
+}  // namespace limits
+/// Throws sand::Error "<name> must be in [lo, hi], got x" for a value outside (or NaN).
+void check_limit(const OptionLimit& limit, double value);
+/// Every numeric option of `o` against its limit; analyse() calls it first.
+void check_fit_options(const FitOptions& o);
+
 /// The names of the fit choices on the command line and in Python ("likelihood"/"bins",
 /// "midpoint"/"trapezoid", "include"/"exclude"/"exclude-local") and back; an unknown name throws
 /// sand::Error naming `what` (the option) and the choices.

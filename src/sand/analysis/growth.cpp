@@ -110,10 +110,14 @@ std::vector<Collision> unique_collisions(const std::vector<nlohmann::json>& reco
   return cs;
 }
 
+void check_growth_options(const GrowthOptions& o) {
+  check_limit(limits::bootstrap, o.bootstrap);
+  check_limit(limits::interval_level, o.interval_level);
+  check_limit(limits::bootstrap_seed, static_cast<double>(o.bootstrap_seed));
+}
+
 std::vector<GrowthCurve> growth_curves(const std::vector<Collision>& all, const GrowthOptions& o) {
-  if (o.bootstrap < 0) throw Error(fmt::format("growth: bootstrap must be >= 0, got {}", o.bootstrap));
-  if (!(o.interval_level > 0 && o.interval_level < 1))
-    throw Error(fmt::format("growth: interval level must be in (0, 1), got {}", o.interval_level));
+  check_growth_options(o);
   std::set<std::string> models;
   for (const auto& c : all) models.insert(c.model);
   if (!o.model.empty() && !models.count(o.model))

@@ -49,6 +49,10 @@ struct GrowthOptions {
   bool allow_mixed_versions = false;
 };
 
+/// bootstrap, interval_level and bootstrap_seed against the analysis's limits; growth_curves()
+/// calls it first.
+void check_growth_options(const GrowthOptions& o);
+
 struct GrowthPoint {
   double velocity = 0;          // cm/s
   double f_gro = 0;             // b-averaged

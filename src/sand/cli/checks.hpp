@@ -22,6 +22,17 @@ namespace sand::cli {
 /// A finite decimal number in [lo, hi] (in (lo, hi] when open_lo, in [lo, hi) when open_hi).
 [[nodiscard]] CLI::Validator real_in(double lo, double hi, bool open_lo = false, bool open_hi = false);
 
+/// The same from a library's limit (a value with lo and hi, e.g. analysis::limits), so that the
+/// command line checks what the library checks.
+template <class Limit>
+[[nodiscard]] CLI::Validator integer_in(const Limit& limit) {
+  return integer_in(static_cast<std::int64_t>(limit.lo), static_cast<std::uint64_t>(limit.hi));
+}
+template <class Limit>
+[[nodiscard]] CLI::Validator real_in(const Limit& limit) {
+  return real_in(limit.lo, limit.hi);
+}
+
 /// Throws sand::Error "OPTION must be ...: got 'TEXT'" unless lo < x <= hi (x already in cgs).
 void require_positive(double x, const char* option, const std::string& text);
 /// Throws unless 0 <= x (finite).

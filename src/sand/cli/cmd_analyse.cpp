@@ -139,15 +139,8 @@ void run(const AnalyseArgs& a) {
   o.bootstrap_seed = a.bootstrap_seed;
   o.slope_fit = analysis::parse_slope_fit(a.slope_fit);
   o.b_scheme = analysis::parse_b_weights(a.b_scheme);
-  std::vector<nlohmann::json> records;
   std::string study_name;
-  for (const auto& in : a.inputs) {
-    for (auto& r : study::read_results(in)) {
-      if (study_name.empty() && r.contains("task")) study_name = r["task"].value("study", std::string());
-      records.push_back(std::move(r));
-    }
-  }
-  if (records.empty()) throw Error(fmt::format("'{}': no results yet", a.inputs.front()));
+  const std::vector<nlohmann::json> records = study::read_results(a.inputs, &study_name);
   const analysis::Analysis an = analysis::analyse(records, o);
 
   nlohmann::json j = analysis::analysis_json(an, o, a.inputs, study_name, program_info());
@@ -244,12 +237,12 @@ void register_analyse(CLI::App& app) {
   cmd->add_option("--hdf5", a->hdf5, "also write the points, per-b points, F(m) and recipe tables to this HDF5 file");
   cmd->add_option("--compare", a->compare, "compare the written tables cell by cell with the tables in this directory (e.g. data/recipe)");
   cmd->add_flag("--plots", a->plots, "make the plots (matplotlib, /usr/bin/python3 scripts/plot_study.py) in DIR/plots");
-  cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->transform(integer_in(1, 100));
-  cmd->add_option("--min-bins", a->min_bins, "with --q-min-mr 0: occupied small-fragment bins needed to fit q (else q = 0)")->transform(integer_in(2, 1000));
+  cmd->add_option("--bins-per-decade", a->bins_per_decade, "logarithmic mass bins per decade for F(m)")->transform(integer_in(analysis::limits::bins_per_decade));
+  cmd->add_option("--min-bins", a->min_bins, "with --q-min-mr 0: occupied small-fragment bins needed to fit q (else q = 0)")->transform(integer_in(analysis::limits::min_bins));
   cmd->add_option("--q-min-mr", a->q_min_M_r,
                   "q is fitted where M_r >= this (default 0.013, the seed's tables), else q = 0; 0: gate by --min-bins")
-      ->check(real_in(0.0, 1e6));
-  cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(real_in(0.0, 1.0));
+      ->check(real_in(analysis::limits::q_min_M_r));
+  cmd->add_option("--split", a->split, "power-law component: fragments up to this fraction of the total mass")->check(real_in(analysis::limits::split));
   cmd->add_option("--b-weights", a->b_scheme, "impact-parameter weights: midpoint (rings between samples) or trapezoid");
   cmd->add_option("--model", a->model, "analyse only the records of this contact model (needed when the results hold several)");
   cmd->add_flag("--allow-mixed-versions", a->allow_mixed_versions,
@@ -258,10 +251,10 @@ void register_analyse(CLI::App& app) {
                   "how q is fitted: bins (least squares of ln F over the occupied log bins, default) or likelihood (counts per monomer count)");
   cmd->add_option("--bootstrap", a->bootstrap,
                   "bootstrap replicates per point for the intervals (orientations redrawn at each b; 0 = none)")
-      ->transform(integer_in(0, 100000));
+      ->transform(integer_in(analysis::limits::bootstrap));
   cmd->add_option("--interval", a->interval_level, "central share of the replicates each interval holds")
-      ->check(real_in(0.01, 0.999));
-  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(0, 1000000000000));
+      ->check(real_in(analysis::limits::interval_level));
+  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(analysis::limits::bootstrap_seed));
   cmd->add_option("--misses", a->misses,
                   "collisions that missed: include (default: two unchanged aggregates), exclude (dropped, the "
                   "weights renormalised over the hits) or exclude-local (dropped where the mass ratio is < 0.1)");

@@ -77,10 +77,7 @@ void run(const GrowthArgs& a) {
   o.bootstrap_seed = a.bootstrap_seed;
   o.model = a.model;
   o.allow_mixed_versions = a.allow_mixed_versions;
-  std::vector<nlohmann::json> records;
-  for (const auto& in : a.inputs)
-    for (auto& r : study::read_results(in)) records.push_back(std::move(r));
-  if (records.empty()) throw Error(fmt::format("'{}': no results yet", a.inputs.front()));
+  const std::vector<nlohmann::json> records = study::read_results(a.inputs);
   std::size_t duplicates = 0;
   const auto curves = analysis::growth_curves(analysis::unique_collisions(records, &duplicates), o);
   nlohmann::json j = analysis::growth_json(curves, o);
@@ -118,9 +115,9 @@ void register_growth(CLI::App& app) {
                 "accept records written by different program versions (refused by default)");
   cmd->add_option("--bootstrap", a->bootstrap,
                   "whole-curve bootstrap replicates (realisations and orientations redrawn; 0 = no intervals)")
-      ->transform(integer_in(0, 100000));
-  cmd->add_option("--interval", a->interval_level, "central share of the replicates each interval holds")->check(real_in(0.01, 0.999));
-  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(0, 1000000000000));
+      ->transform(integer_in(analysis::limits::bootstrap));
+  cmd->add_option("--interval", a->interval_level, "central share of the replicates each interval holds")->check(real_in(analysis::limits::interval_level));
+  cmd->add_option("--bootstrap-seed", a->bootstrap_seed, "seed of the bootstrap draws")->transform(integer_in(analysis::limits::bootstrap_seed));
   cmd->callback([a] { run(*a); });
 }
 

@@ -185,6 +185,18 @@ std::vector<nlohmann::json> read_results(const std::string& path) {
   return out;
 }
 
+std::vector<nlohmann::json> read_results(const std::vector<std::string>& paths, std::string* study_name) {
+  if (paths.empty()) throw Error("results: give at least one results file");
+  std::vector<nlohmann::json> records;
+  for (const auto& path : paths)
+    for (auto& r : read_results(path)) {
+      if (study_name && study_name->empty() && r.contains("task")) *study_name = r["task"].value("study", std::string());
+      records.push_back(std::move(r));
+    }
+  if (records.empty()) throw Error(fmt::format("'{}': no results yet", paths.front()));
+  return records;
+}
+
 ReduceStats reduce_results(const std::string& out, const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw Error("--reduce: no input files given");
   ReduceStats st;

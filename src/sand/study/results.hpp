@@ -53,6 +53,12 @@ class ResultsFile {
 /// stderr). Throws sand::Error "FILE:LINE: ..." for a corrupt complete line.
 [[nodiscard]] std::vector<nlohmann::json> read_results(const std::string& path);
 
+/// The records of several results files in order (each read as above), for the analysis: throws
+/// sand::Error for an empty list or when no file holds a record yet. `study_name`, if given,
+/// gets the "task"."study" of the first record that has one ("" if none does).
+[[nodiscard]] std::vector<nlohmann::json> read_results(const std::vector<std::string>& paths,
+                                                       std::string* study_name = nullptr);
+
 struct ReduceStats {
   std::size_t inputs = 0, lines = 0, written = 0, duplicates = 0;
 };
