@@ -362,8 +362,8 @@ def collide(a: AggregateLike, b: AggregateLike, v: Union[float, str] = "1m/s", b
     v            relative velocity (cgs cm/s, or with a unit: '1m/s'); default 1 m/s
     b_frac       impact parameter b / (R_out,1 + R_out,2), in [0, 1)
     seed         seed for orientations (and generated aggregates)
-    model        contact-model preset: pd09|jkr|first-contact|first-contact-every|break-scaled
-                 (default '': the material file's `model`, else pd09; sand.contact_models())
+    model        contact-model preset, a name of sand.contact_models() (`sand models`) or pd09
+                 (default '': the material file's `model`, else pd09, the default preset)
     material     'quartz' | 'ice' | a material .toml file | a sand.Material
     threads      OpenMP threads for the engine (results do not depend on it)
     dt           time step (s, or with a unit); default None: dt_fraction * t_c
