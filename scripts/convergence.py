@@ -82,6 +82,9 @@ def main(argv):
                          " | ".join(cell(p, q) for q in QUANTITIES) + " |")
         (n0, p0), (n1, p1) = pts[0], pts[-1]
         cells = []
+        if n0 == n1:  # one N so far (a study still running): no change to give
+            drift.append(f"| {key[0]} | {key[1]:.3g} | {key[2]:g} | " + " | ".join("-" for _ in QUANTITIES) + " |")
+            continue
         for q in QUANTITIES:
             a, b = p0.get(q), p1.get(q)
             ia, ib = p0.get("interval", {}).get(q), p1.get("interval", {}).get(q)

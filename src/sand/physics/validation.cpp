@@ -29,6 +29,15 @@ ValidationResult make(std::string name, double measured, double expected, std::s
   return r;
 }
 
+/// The engine options of a validation run: one preset (with its family parameters) at one step.
+EngineOptions engine_for(ContactModel model, const BreakCost& p, double dt_fraction) {
+  EngineOptions eo;
+  eo.model = model;
+  eo.break_cost = p;
+  eo.dt_fraction = dt_fraction;
+  return eo;
+}
+
 /// Two monomers bonded at the JKR equilibrium along x, centred on the origin, for the
 /// kinematically driven checks: the step is at most 0.01 t_c so that the prescribed motion
 /// dominates the kicks dt/2 F/m of one step.
@@ -165,11 +174,7 @@ std::vector<ValidationResult> validate_jkr(const ValidationOptions& opt) {
 
 // ------------------------------------------------------------------------------ sticking ---
 double pair_restitution(const Material& m, double v, ContactModel model, double dt_fraction, const BreakCost& p) {
-  EngineOptions eo;
-  eo.model = model;
-  eo.break_cost = p;
-  eo.dt_fraction = dt_fraction;
-  System s(m, eo);
+  System s(m, engine_for(model, p, dt_fraction));
   const double r = m.radius;
   const DerivedConstants& d = s.constants();
   // Start a few steps of travel before touching.
@@ -210,11 +215,7 @@ double pair_sticking_velocity(const Material& m, ContactModel model, double dt_f
 }
 
 bool pair_separates(const Material& m, double e, ContactModel model, double dt_fraction, const BreakCost& p) {
-  EngineOptions eo;
-  eo.model = model;
-  eo.break_cost = p;
-  eo.dt_fraction = dt_fraction;
-  System s(m, eo);
+  System s(m, engine_for(model, p, dt_fraction));
   const DerivedConstants& d = s.constants();
   const double half = 0.5 * (2.0 * m.radius - d.delta_0);
   const double u = std::sqrt(2.0 * e / (0.5 * d.mass));  // relative speed, 1/2 mu u^2 = e
@@ -446,10 +447,7 @@ std::vector<ValidationResult> validate_energy(const ValidationOptions& opt) {
 
 // ------------------------------------------------------------------------------ momentum ---
 std::vector<ValidationResult> validate_momentum(const ValidationOptions& opt) {
-  EngineOptions eo;
-  eo.dt_fraction = opt.dt_fraction;
-  eo.model = opt.model;
-  eo.break_cost = opt.break_cost;
+  const EngineOptions eo = engine_for(opt.model, opt.break_cost, opt.dt_fraction);
   const double v = 200.0;
   System s = make_collision(opt.material, eo, opt.cluster_size / 2, v, 0.4, opt.seed);
   // Give the bodies spin too.
@@ -470,10 +468,7 @@ std::vector<ValidationResult> validate_momentum(const ValidationOptions& opt) {
 // ------------------------------------------------------------------------------- threads ---
 std::vector<ValidationResult> validate_threads(const ValidationOptions& opt) {
   auto run = [&](int threads) {
-    EngineOptions eo;
-    eo.dt_fraction = opt.dt_fraction;
-    eo.model = opt.model;
-    eo.break_cost = opt.break_cost;
+    EngineOptions eo = engine_for(opt.model, opt.break_cost, opt.dt_fraction);
     eo.threads = threads;
     System s = make_collision(opt.material, eo, opt.cluster_size / 2, 200.0, 0.3, opt.seed);
     s.run(static_cast<std::uint64_t>(200.0 / opt.dt_fraction));

@@ -377,23 +377,28 @@ SurfacePtr make_surface(int w, int h, bool transparent) {
 
 }  // namespace
 
-double fitted_half_extent(const std::vector<Vec3>& centres, double radius, const RenderOptions& opt,
-                          const std::vector<int>& labels) {
+namespace {
+
+/// The checked scene's layout, as the picture would lay it out.
+Layout checked_layout(const std::vector<Vec3>& centres, double radius, const RenderOptions& opt,
+                      const std::vector<int>& labels) {
   check_side("width_px", opt.width_px);
   check_side("height_px", opt.height_px);
   check_scene(centres, radius, labels, opt);
-  const Frame fr = make_frame(opt);
-  const Layout L = make_layout(centres, labels, radius, opt, fr);
+  return make_layout(centres, labels, radius, opt, make_frame(opt));
+}
+
+}  // namespace
+
+double fitted_half_extent(const std::vector<Vec3>& centres, double radius, const RenderOptions& opt,
+                          const std::vector<int>& labels) {
+  const Layout L = checked_layout(centres, radius, opt, labels);
   return 0.5 * std::min(L.w, L.h) / fit_pixels_per_cm(L);
 }
 
 double pixels_per_cm(const std::vector<Vec3>& centres, double radius, const RenderOptions& opt,
                      const std::vector<int>& labels) {
-  check_side("width_px", opt.width_px);
-  check_side("height_px", opt.height_px);
-  check_scene(centres, radius, labels, opt);
-  const Frame fr = make_frame(opt);
-  return scale_of(make_layout(centres, labels, radius, opt, fr), opt);
+  return scale_of(checked_layout(centres, radius, opt, labels), opt);
 }
 
 void render_png(const std::vector<Vec3>& centres, double radius, const std::vector<int>& labels,
