@@ -87,3 +87,38 @@ def test_slices_that_do_not_overlap_are_not_compared():
     c2 = [(3.0, 0.0, 0.1), (4.0, 0.0, 0.1)]
     assert sm.pair_chi2(c1, c2) is None
     assert math.isclose(sm.interp([1.0, 4.0], [0.0, 2.0], 2.0), 1.0)  # linear in log x
+
+
+def channel_record(cls, n, rolling, kinetic, broken, b=0.0):
+    impact = 2.0
+    final = {"kinetic_translation": kinetic * impact * 0.75, "kinetic_rotation": kinetic * impact * 0.25}
+    energy = {"impact": impact, "final": final, "dissipated_rolling": rolling * impact}
+    return {"task": {"class": f"{cls}-n{n}", "b_frac": b, "id": "x"}, "E_over_N_Ebr": 3.66, "energy": energy,
+            "contacts_broken": broken, "N1": n // 2, "N2": n // 2}
+
+
+def test_channels_are_fractions_of_the_impact_energy_with_the_scatter_between_aggregates():
+    ch = load("convergence_channels")
+    recs = [channel_record("f", 100, r, 0.5, 300) for r in (0.1, 0.2, 0.3)]
+    recs += [channel_record("f", 400, r, 0.2, 800) for r in (0.5, 0.5, 0.5)]
+    _, points = ch.tables(ch.group(recs))
+    p = points[("f", 3.66, 0.0)]
+    m, s = p[100]["dissipated_rolling"]
+    assert math.isclose(m, 0.2) and math.isclose(s, 0.1 / math.sqrt(3))
+    assert math.isclose(p[100]["kinetic_left"][0], 0.5) and math.isclose(p[400]["broken_per_monomer"][0], 2.0)
+    assert p[100]["dissipated_sliding"] == (0.0, 0.0)  # an absent channel is zero, not an error
+    # rolling: 0.2 +- 0.0577 -> 0.5 +- 0: z = 0.3 / 0.0577 = +5.2
+    assert math.isclose(ch.z_change(p[100]["dissipated_rolling"], p[400]["dissipated_rolling"]), 0.3 / (0.1 / math.sqrt(3)))
+    assert ch.z_change((1.0, 0.0), (1.0, 0.0)) == 0.0 and ch.z_change((1.0, 0.0), (2.0, 0.0)) == math.inf
+
+
+def test_a_class_not_named_by_its_n_is_refused():
+    ch = load("convergence_channels")
+    rec = channel_record("f", 100, 0.1, 0.5, 300)
+    rec["task"]["class"] = "tpca-df2"
+    try:
+        ch.group([rec])
+    except ValueError as e:
+        assert "tpca-df2" in str(e)
+    else:
+        raise AssertionError("a class without -n<N> was accepted")
