@@ -14,7 +14,9 @@ DustPy's r-independent arrays (A, eps, lf_ind, rm_ind, phi). attach() therefore
 
 * sets p.frag per pair and cell from the recipe's branch (1 where the recipe says local or
   global, 0 for hit-and-stick; p.stick = 1 - p.frag as DustPy does), and keeps DustPy's own
-  sticking machinery (Brauer et al. 2008, mass conserving to rounding) for the sticking part;
+  sticking machinery (Brauer et al. 2008, mass conserving to rounding) for the sticking part
+  (the mass-ratio branch, where the shipped tables over the mass ratio cover the pair, fragments
+  as the global branch does);
 * replaces the fragmentation part of S.coag and of the implicit Jacobian with its own term
   built from a compact per-pair mapping of the recipe's fragment distribution onto DustPy's
   mass grid (class Mapping): a power law of slope q (discrete, as DustPy's: mass in bin l
@@ -34,6 +36,10 @@ import numpy as _np
 
 from . import recipe as _recipe
 from ._errors import Error
+
+# the recipe's branch codes (sand.recipe.BRANCHES)
+_HIT_AND_STICK, _LOCAL, _GLOBAL, _MASS_RATIO = (_recipe.BRANCHES.index(b)
+                                                for b in ("hit-and-stick", "local", "global", "mass-ratio"))
 
 __all__ = ["attach", "Coupling", "Mapping", "RecipeModel", "DustPyModel", "log_grid_edges", "q_nodes"]
 
@@ -329,8 +335,9 @@ class RecipeModel:
         top_k = _np.zeros((nr, P, W + 2), _np.int16)
         top_f = _np.zeros((nr, P, W + 2))
 
-        glob = br == 2
-        loc = br == 1
+        # the mass-ratio branch (3) builds its distribution as the global one does (docs/recipe.md)
+        glob = (br == _GLOBAL) | (br == _MASS_RATIO)
+        loc = br == _LOCAL
         # power law (global: M_r/(1+M_r) of M up to M/4; local: the ejecta up to min(m_ej, M/4))
         ej = out["ejected_mass"]
         f_pl = _np.where(glob | loc, ej / M, 0.0)

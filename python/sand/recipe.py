@@ -267,8 +267,16 @@ class Recipe(_r.Recipe):
     # --- validity ----------------------------------------------------------------------------
 
     def _table_axes(self):
+        """The axes of every table this recipe reads: the seven seed-branch tables by name, and
+        the tables over the mass ratio (when the rule uses them) as 'mass-ratio/<quantity>'."""
         if self._axes is None:
             self._axes = {n: read_table(_os.path.join(self.tables_dir, n + ".csv")) for n in TABLE_NAMES}
+            if self.mass_ratio_range is not None:
+                d = _os.path.join(self.tables_dir, "mass-ratio")
+                for q in QUANTITIES:
+                    path = _os.path.join(d, q["name"] + ".csv")
+                    if _os.path.isfile(path):
+                        self._axes["mass-ratio/" + q["name"]] = read_table(path)
         return self._axes
 
     def validity(self, m1: ArrayLike, m2: ArrayLike, phi1: ArrayLike, phi2: ArrayLike, v: ArrayLike,
@@ -278,7 +286,8 @@ class Recipe(_r.Recipe):
         Returns a dict of bool arrays, True where the collision is outside the tables on that
         axis (the compiled recipe clamps to the table edge there): 'energy_low', 'energy_high'
         (the scaled energies of the branch's tables), 'phi_low', 'phi_high' (<phi>_m against
-        phi_ini, e.g. DustPy's default fill of 1 against the seed's 0.122-0.251), 'size'
+        phi_ini, e.g. DustPy's default fill of 1 against the seed's 0.122-0.251; in the mass-ratio
+        branch against its tables' E/(N_mu E_br) and phi_ini), 'size'
         (the larger aggregate outside [size_monomers/size_factor, size_monomers*size_factor]
         monomers; the compiled in_domain never checks size), 'below_monomer' (a mass raised to
         one monomer), 'any' (any of these), plus 'in_domain' (the compiled flag) and 'branch'.
@@ -291,8 +300,9 @@ class Recipe(_r.Recipe):
         br = out["branch"]
         tabs = self._table_axes()
         f = {k: _np.zeros(shape, bool) for k in ("energy_low", "energy_high", "phi_low", "phi_high")}
-        used = {2: ("global_q", "global_M_r", "global_M_G", "global_sigma_G", "global_phi_ratio"),
-                1: ("local_ejected_mass", "local_phi_ratio")}
+        used = {BRANCHES.index("global"): ("global_q", "global_M_r", "global_M_G", "global_sigma_G", "global_phi_ratio"),
+                BRANCHES.index("local"): ("local_ejected_mass", "local_phi_ratio"),
+                BRANCHES.index("mass-ratio"): tuple(n for n in tabs if n.startswith("mass-ratio/"))}
         phi_m = out["phi_mean"]
         for code, names in used.items():
             sel = br == code

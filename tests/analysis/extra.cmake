@@ -22,3 +22,9 @@ set_tests_properties(analysis.shipped_recipe_classes PROPERTIES LABELS "analysis
 add_test(NAME analysis.growth_docs
          COMMAND bash ${_analysis_dir}/growth_docs.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR})
 set_tests_properties(analysis.growth_docs PROPERTIES LABELS "analysis" TIMEOUT 120)
+
+# The tables over the mass ratio (issue 26): shipped = made from the committed quartz study, and
+# the default recipe interpolates in them between the ratio nodes.
+add_test(NAME analysis.shipped_mass_ratio
+         COMMAND bash ${_analysis_dir}/shipped_mass_ratio.sh $<TARGET_FILE:sand> ${PROJECT_SOURCE_DIR})
+set_tests_properties(analysis.shipped_mass_ratio PROPERTIES LABELS "analysis" TIMEOUT 120)

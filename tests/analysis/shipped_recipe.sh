@@ -41,33 +41,7 @@ n=0
 while IFS= read -r f; do
   rel=${f#"$SHIPPED"/}
   [[ -f "$DIR/fresh/$rel" ]] || { echo "FAIL: analyse does not make $rel"; exit 1; }
-  # Metadata lines equal (but the analysing program's version); numbers equal to 1e-9 relative
-  # (the last digits may differ between CPUs: -march=native contracts multiply-adds differently).
-  /usr/bin/python3 - "$f" "$DIR/fresh/$rel" "$rel" <<'PY' || exit 1
-import sys
-def lines(p):
-    return [l.rstrip("\n") for l in open(p) if not l.startswith("# program:")]
-a, b, rel = lines(sys.argv[1]), lines(sys.argv[2]), sys.argv[3]
-if len(a) != len(b):
-    sys.exit(f"FAIL: {rel}: {len(a)} lines shipped, {len(b)} made by analyse")
-for x, y in zip(a, b):
-    if x.startswith("#") or y.startswith("#"):
-        if x != y:
-            sys.exit(f"FAIL: {rel}: shipped '{x}' but analyse makes '{y}'")
-        continue
-    fx, fy = x.split(","), y.split(",")
-    if len(fx) != len(fy):
-        sys.exit(f"FAIL: {rel}: row '{x}' vs '{y}'")
-    for u, v in zip(fx, fy):
-        try:
-            du, dv = float(u), float(v)
-        except ValueError:
-            if u != v:
-                sys.exit(f"FAIL: {rel}: '{u}' vs '{v}'")
-            continue
-        if abs(du - dv) > 1e-9 * max(abs(du), abs(dv), 1e-300):
-            sys.exit(f"FAIL: {rel}: shipped {u}, analyse makes {v}")
-PY
+  /usr/bin/python3 "$SRC/tests/analysis/same_tables.py" "$f" "$DIR/fresh/$rel" "$rel" || exit 1
   n=$((n + 1))
 done < <(find "$SHIPPED" -name '*.csv' | sort)
 [[ $n -ge 7 ]] || { echo "FAIL: only $n shipped tables"; exit 1; }

@@ -147,7 +147,9 @@ def test_a_different_slope_changes_the_source():
 
 @pytest.fixture(scope="module")
 def recipe():
-    return Recipe("quartz")
+    # the seed's rule and its three branches (data/recipe also holds the tables over the mass
+    # ratio, which the default rule takes first: test_the_mass_ratio_branch_maps_as_the_global_one)
+    return Recipe("quartz", branch="seed")
 
 
 @pytest.fixture(scope="module")
@@ -173,6 +175,36 @@ def test_recipe_mapping_conserves_mass_per_pair(recipe_mapping):
         assert F.min() > -1e-15
     branches = set(np.unique(mp.info["branch"][1:4]))
     assert branches == {0, 1, 2}
+
+
+def test_the_mass_ratio_branch_maps_as_the_global_one():
+    """The default recipe takes the shipped tables over the mass ratio (branch 3) first; its
+    distribution is the global one's, so the mapping keeps every pair's mass there too, and the
+    Jacobian's columns sum to zero."""
+    rec = Recipe("quartz")
+    m = dustpy_grid()
+    nm = m.size
+    rng = np.random.default_rng(11)
+    v = 10 ** rng.uniform(0, 3.5, (nm, nm))  # 1 cm/s .. 30 m/s
+    v = np.triu(v) + np.triu(v, 1).T
+    V = np.stack([v, v, v])
+    mp = sd.RecipeModel(rec).build(m, 0.15, V)
+    br = mp.info["branch"][1]
+    assert (br == 3).sum() > 1000, np.unique(br, return_counts=True)
+    assert mp.mass_balance(1).max() < 1e-12
+    assert mp.dense(1).min() > -1e-15
+    a = (3 * m / (4 * math.pi * 2.65)) ** (1 / 3)
+    K = np.triu(np.pi * (a[:, None] + a[None, :]) ** 2 * V[1])
+    Sigma = np.full(nm, 1e-4)
+    J = mp.frag_jacobian(1, K * mp.p_frag_matrix()[1], Sigma)
+    loss = (K * mp.p_frag_matrix()[1] * (Sigma / m)[:, None]).sum(axis=0)
+    ok = loss > 0
+    assert ok.sum() > 50
+    assert np.max(np.abs(J.sum(axis=0))[ok] / loss[ok]) < 1e-12
+    # the mapped large fragments of a pair in that branch lie where the recipe puts them
+    me = np.maximum(m, rec.m0)
+    out = rec.evaluate(me[mp.ii], me[mp.jj], 0.15, 0.15, v[mp.jj, mp.ii])
+    assert np.array_equal(out["branch"], br)
 
 
 def test_recipe_jacobian_columns_conserve_mass(recipe_mapping):

@@ -15,7 +15,7 @@ def r():
 
 
 def test_tables_by_name():
-    seed = Recipe(tables="seed")
+    seed = Recipe(tables="seed", branch="seed")  # data/recipe holds mass-ratio/ too: the seed's rule
     own = Recipe(tables="sand-n1000")
     assert os.path.basename(own.tables_dir) == "sand-n1000"
     assert os.path.isfile(os.path.join(seed.tables_dir, "global_q.csv"))
@@ -45,11 +45,26 @@ def test_validity_flags_size_extrapolation(r):
     assert not g["size"].any() and not g["any"].any()
 
 
-def test_validity_says_which_axis(r):
+def test_validity_says_which_axis_in_the_seed_branches():
     """DustPy's default fill of 1 is clamped to the seed's 0.251: flagged as phi_high."""
+    seed = Recipe(branch="seed")
+    m = 1000 * seed.m0
+    f = seed.validity(m, m, 1.0, 1.0, 300.0)
+    assert f["branch"][()] == 2 and f["phi_high"].all() and not f["in_domain"].any()
+    f = seed.validity(m, m, 0.155, 0.155, 5e4)
+    assert f["branch"][()] == 2 and f["energy_high"].all() and not f["phi_high"].any()
+    f = seed.validity(1e-3 * m, m, 0.155, 0.155, 2000.0)  # a monomer at 20 m/s: local, above its 8 m/s
+    assert f["branch"][()] == 1 and f["energy_high"].all() and not f["energy_low"].any()
+
+
+def test_validity_says_which_axis(r):
+    """The default recipe's mass-ratio branch: fill 1 lies above its tables' phi_ini (0.12-0.23)."""
     m = 1000 * r.m0
     f = r.validity(m, m, 1.0, 1.0, 300.0)
+    assert f["branch"][()] == 3
     assert f["phi_high"].all() and not f["phi_low"].any() and not f["in_domain"].any()
+    f = r.validity(m, m, 0.155, 0.155, 300.0)
+    assert f["in_domain"].all() and not f["any"].any()
     f = r.validity(m, m, 0.05, 0.05, 300.0)
     assert f["phi_low"].all()
     f = r.validity(m, m, 0.155, 0.155, 5e4)  # far above the seed's 8 m/s

@@ -356,6 +356,8 @@ def test_recipe_is_folded_in():
     r = sand.recipe.Recipe()
     assert r.m0 == pytest.approx(sand.Material.quartz().m0, rel=1e-14)
     out = r.evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)
+    assert sand.recipe.BRANCHES[int(out["branch"])] == "mass-ratio"  # the shipped tables over the ratio
+    out = sand.recipe.Recipe(branch="seed").evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)
     assert sand.recipe.BRANCHES[int(out["branch"])] == "global"
     with pytest.raises(ValueError, match="m1"):
         r.evaluate(-1.0, 1e-9, 0.1, 0.1, 100.0)
@@ -465,6 +467,31 @@ def test_recipe_reads_the_mass_ratio_tables_between_their_nodes(tmp_path):
         j2 = cli_json("recipe", "--tables", str(tmp_path), "--m1", repr(ratio * m_large), "--m2", repr(m_large),
                       "--phi1", "0.3", "--phi2", "0.3", "--v", repr(v), "--json", "--branch", "seed")
         assert j2["branch"] == "local" and j2["inputs"]["mass_ratio_tables"] is None
+
+
+def test_the_shipped_recipe_interpolates_in_the_quartz_tables_over_the_mass_ratio():
+    """data/recipe/mass-ratio (docs/mass-ratio.md): the default recipe takes the mass-ratio branch,
+    gives the table's value at a node and interpolates in log ratio between two nodes."""
+    r = sand.recipe.Recipe()
+    assert r.mass_ratio_range == pytest.approx((0.001, 1.0))
+    t = sand.recipe.read_table(os.path.join(SOURCE, "data", "recipe", "mass-ratio", "M_G.csv"))
+    ratios = list(t["outer"][0]["values"])
+    assert ratios == pytest.approx([0.001, 1 / 64, 1 / 16, 1 / 8, 1 / 4, 1 / 2, 1.0])
+    i, j, k = ratios.index(0.25), 2, 0       # ratio node 1/4, the third energy row, the first class
+    x, phi = t["rows"][j], t["cols"][k]
+    m_large = 1000 * r.m0
+    v = math.sqrt(2 * x * r.E_br / r.m0)     # E/(N_mu E_br) = m0 v^2 / (2 E_br)
+    lo, hi, mid = (r.evaluate(q * m_large, m_large, phi, phi, v) for q in (0.25, 0.5, 0.35))
+    for out in (lo, hi, mid):
+        assert sand.recipe.BRANCHES[int(out["branch"])] == "mass-ratio"
+    assert float(lo["M_G"]) == pytest.approx(t["values"][i, j, k], rel=1e-9)
+    assert float(hi["M_G"]) == pytest.approx(t["values"][i + 1, j, k], rel=1e-9)
+    assert float(lo["M_G"]) != float(hi["M_G"])
+    w = math.log(0.35 / 0.25) / math.log(2.0)
+    for q in ("M_G", "largest_over_target", "p_erosion"):
+        assert float(mid[q]) == pytest.approx((1 - w) * float(lo[q]) + w * float(hi[q]), rel=1e-9, abs=1e-12)
+    seed = sand.recipe.Recipe(branch="seed")
+    assert sand.recipe.BRANCHES[int(seed.evaluate(0.35 * m_large, m_large, phi, phi, v)["branch"])] in ("global", "local")
 
 
 @pytest.mark.parametrize("call,word", [

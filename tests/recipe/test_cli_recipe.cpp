@@ -30,7 +30,7 @@ CliRun run(const std::string& args) {
 TEST(RecipeCli, JsonHasTheKeysOfEachBranch) {
   // 2400 g-ish units: masses of ~1000 quartz monomers (m0 = 2.398e-12 g)
   for (const auto& [v, branch] : {std::pair{"1cm/s", "hit-and-stick"}, std::pair{"2m/s", "global"}}) {
-    const CliRun r = run(std::string("--m1 2.398e-9 --m2 2.398e-9g --phi1 0.155 --phi2 0.155 --v ") + v + " --json");
+    const CliRun r = run(std::string("--m1 2.398e-9 --m2 2.398e-9g --phi1 0.155 --phi2 0.155 --v ") + v + " --json --branch seed");
     ASSERT_EQ(r.rc, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["branch"], branch);
@@ -39,11 +39,19 @@ TEST(RecipeCli, JsonHasTheKeysOfEachBranch) {
       EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["inputs"]["material"]["name"], "quartz");
   }
-  const CliRun l = run("--m1 2.398e-12 --m2 2.398e-9 --phi1 0.09 --phi2 0.09 --v 4m/s --json");
+  const CliRun l = run("--m1 2.398e-12 --m2 2.398e-9 --phi1 0.09 --phi2 0.09 --v 4m/s --json --branch seed");
   ASSERT_EQ(l.rc, 0) << l.out;
   const auto j = nlohmann::json::parse(l.out);
   EXPECT_EQ(j["branch"], "local");
   EXPECT_NEAR(j["ejected_over_projectile"].get<double>(), 109.3, 0.2);
+  // By default the shipped tables over the mass ratio (data/recipe/mass-ratio) come first.
+  const CliRun m = run("--m1 2.398e-9 --m2 2.398e-9g --phi1 0.155 --phi2 0.155 --v 2m/s --json");
+  ASSERT_EQ(m.rc, 0) << m.out;
+  const auto jm = nlohmann::json::parse(m.out);
+  EXPECT_EQ(jm["branch"], "mass-ratio");
+  for (const char* k : {"largest_over_target", "transferred_mass", "p_sticking", "p_fragmentation"})
+    EXPECT_TRUE(jm["quantities"].contains(k)) << k;
+  EXPECT_DOUBLE_EQ(jm["inputs"]["mass_ratio_tables"]["mass_ratio_min"].get<double>(), 0.001);
 }
 
 TEST(RecipeCli, SampleConservesMonomers) {

@@ -18,7 +18,7 @@ namespace {
 const std::string kDir = std::string(SAND_SOURCE_DIR) + "/data/recipe";
 
 const sr::Recipe& seed_recipe() {
-  static const sr::Recipe r(sand::Material{}, kDir);
+  static const sr::Recipe r(sand::Material{}, kDir, sr::BranchRule::seed);  // the seed's rule: data/recipe also holds mass-ratio/
   return r;
 }
 
@@ -414,7 +414,9 @@ TEST(RecipeKernel, BinsBelowAMonomerCollideAsMonomersOnRequest) {
       double sum = 0;
       for (std::size_t k = 0; k < 8; ++k) sum += K.mass[(i * 8 + j) * 8 + k];
       EXPECT_NEAR(sum, centres[i] + centres[j], 1e-12 * (centres[i] + centres[j]));
-      if (i == 0 || j == 0) EXPECT_EQ(K.in_domain[i * 8 + j], 0);
+      if (i == 0 || j == 0) {
+        EXPECT_EQ(K.in_domain[i * 8 + j], 0);
+      }
     }
   // the pairs above a monomer are the plain kernel's
   const std::vector<double> upper(centres.begin() + 1, centres.end());

@@ -17,7 +17,9 @@ SAND = os.environ.get("SAND_BINARY", "")
 
 @pytest.fixture(scope="module")
 def r():
-    return sr.Recipe()
+    # the seed's rule: these tests are of the seed's recipe, and data/recipe also holds the
+    # tables over the mass ratio (mass-ratio/), which the default rule would take first
+    return sr.Recipe(branch="seed")
 
 
 def test_scales_are_the_seed_quartz(r):
@@ -63,7 +65,7 @@ def test_matches_the_cli(r):
         pytest.skip("sand binary not given (SAND_BINARY)")
     m = 1000 * r.m0
     out = subprocess.run([SAND, "recipe", "--m1", repr(m), "--m2", repr(m), "--phi1", "0.155", "--phi2", "0.155",
-                          "--v", "2m/s", "--json"], capture_output=True, text=True, check=True)
+                          "--v", "2m/s", "--json", "--branch", "seed"], capture_output=True, text=True, check=True)
     j = json.loads(out.stdout)
     py = r.evaluate(m, m, 0.155, 0.155, 200.0)
     assert j["branch"] == sr.BRANCHES[int(py["branch"])] == "global"
@@ -99,7 +101,8 @@ def test_kernel_and_npy_export(r):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "k.npy")
             grid = f"{centres[0]!r}:{centres[-1]!r}:15"
-            subprocess.run([SAND, "recipe", "--kernel", path, "--grid", grid, "--phi1", "0.155", "--v", "300"],
+            subprocess.run([SAND, "recipe", "--kernel", path, "--grid", grid, "--phi1", "0.155", "--v", "300",
+                            "--branch", "seed"],
                            check=True, capture_output=True)
             Kc = np.load(path)
             assert Kc.dtype == np.float64 and Kc.shape == (15, 15, 15)
