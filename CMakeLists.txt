@@ -61,7 +61,7 @@ if(SAND_ENABLE_TESTING)
 endif()
 
 # One static library per pipeline stage (see ARCHITECTURE.md); each folder globs its sources.
-set(SAND_STAGES core physics aggregate render collision study analysis recipe)
+set(SAND_STAGES core record physics aggregate render collision study analysis recipe)
 foreach(stage ${SAND_STAGES})
   add_subdirectory(src/sand/${stage})
 endforeach()
