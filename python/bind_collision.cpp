@@ -83,18 +83,19 @@ py::dict collide_py(const py::object& a, const py::object& b, double v, double b
     hooks.final_velocities = &v1;
     hooks.fragment_of = &frag;
   }
-  json record;
+  sand::record::CollisionRecord record;
   {
     py::gil_scoped_release release;
     record = sand::collision::collide(spec, hooks);
   }
-  py::dict out = sand_py::to_py(record).cast<py::dict>();
+  // The dict is the record's JSON, from its one serializer (as `sand collide --json`).
+  py::dict out = sand_py::to_py(sand::record::to_json(record)).cast<py::dict>();
   if (arrays) {
     out["initial_positions"] = array_of(x0);
     out["positions"] = array_of(x1);
     out["velocities"] = array_of(v1);
     out["fragment"] = int_array(frag);
-    const std::size_t n1 = record["N1"].get<std::size_t>();
+    const std::size_t n1 = record.N1;
     std::vector<int> origin(frag.size());
     for (std::size_t i = 0; i < origin.size(); ++i) origin[i] = i < n1 ? 0 : 1;
     out["origin"] = int_array(origin);

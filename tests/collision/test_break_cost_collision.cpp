@@ -28,12 +28,12 @@ TEST(BreakCostCollision, EndsGiveThePresetsCollisionsToTheBit) {
     EXPECT_EQ(a["contacts_broken"], b["contacts_broken"]);
     EXPECT_GT(a["contacts_broken"].get<int>(), 0);
   };
-  same(collide(spec_of(physics::ContactModel::first_contact_every, {})),
-       collide(spec_of(physics::ContactModel::break_cost, {0.0, true})));
-  const auto scaled = collide(spec_of(physics::ContactModel::break_scaled, {}));
-  same(scaled, collide(spec_of(physics::ContactModel::break_cost, {1.0, false})));
+  same(collide_json(spec_of(physics::ContactModel::first_contact_every, {})),
+       collide_json(spec_of(physics::ContactModel::break_cost, {0.0, true})));
+  const auto scaled = collide_json(spec_of(physics::ContactModel::break_scaled, {}));
+  same(scaled, collide_json(spec_of(physics::ContactModel::break_cost, {1.0, false})));
   // ... and a beta inside is another collision, named as such.
-  const auto mid = collide(spec_of(physics::ContactModel::break_cost, {0.3, true}));
+  const auto mid = collide_json(spec_of(physics::ContactModel::break_cost, {0.3, true}));
   EXPECT_NE(mid["energy"].dump(), scaled["energy"].dump());
   EXPECT_EQ(mid["model"]["description"], "break-cost beta=0.3 every");
   EXPECT_EQ(mid["inputs"]["engine"]["break_cost"], 0.3);

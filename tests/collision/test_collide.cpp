@@ -49,7 +49,7 @@ constexpr double kClosureDtFraction = 0.03;
 TEST(Collide, ConservesMomentumAndClosesTheEnergyBudget) {
   auto spec = small_spec(40, velocity_for(1.0), 0.3);
   spec.engine.dt_fraction = kClosureDtFraction;
-  const auto r = collide(spec);
+  const auto r = collide_json(spec);
   EXPECT_TRUE(r["touched"].get<bool>());
   EXPECT_TRUE(r["settled"].get<bool>()) << r["settle_reason"];
   EXPECT_LT(r["conservation"]["momentum_drift"].get<double>(), 1e-10);
@@ -66,7 +66,7 @@ TEST(Collide, GentleCollisionSticksWithoutRestructuring) {
   const auto d = derive(Material::quartz());
   const double mu = 30 * d.mass / 2.0;
   const double v = std::sqrt(2.0 * 0.5 * d.E_roll / mu);  // E = 0.5 E_roll
-  const auto r = collide(small_spec(30, v));
+  const auto r = collide_json(small_spec(30, v));
   EXPECT_TRUE(r["settled"].get<bool>()) << r["settle_reason"];
   EXPECT_EQ(r["n_fragments"].get<std::size_t>(), 1u);
   EXPECT_EQ(r["classification"].get<std::string>(), "hit-and-stick");
@@ -78,19 +78,19 @@ TEST(Collide, HeadOnAtSeveralNEbrShatters) {
   // The seed: shattering above about N E_br; at 8 N E_br the largest remnant is below half.
   auto spec = small_spec(40, velocity_for(8.0));
   spec.engine.dt_fraction = kClosureDtFraction;
-  const auto r = collide(spec);
+  const auto r = collide_json(spec);
   EXPECT_GT(r["n_fragments"].get<std::size_t>(), 5u);
   EXPECT_LT(r["largest_fraction"].get<double>(), 0.5);
   EXPECT_LT(std::abs(r["energy"]["closure"].get<double>()), 1e-3);
 }
 
 TEST(Collide, SameInputsAndSeedGiveTheSameOutcome) {
-  auto a = collide(small_spec(25, velocity_for(0.5), 0.25, 11));
-  auto b = collide(small_spec(25, velocity_for(0.5), 0.25, 11));
+  auto a = collide_json(small_spec(25, velocity_for(0.5), 0.25, 11));
+  auto b = collide_json(small_spec(25, velocity_for(0.5), 0.25, 11));
   a.erase("timing");
   b.erase("timing");
   EXPECT_EQ(a.dump(), b.dump());
-  auto c = collide(small_spec(25, velocity_for(0.5), 0.25, 12));
+  auto c = collide_json(small_spec(25, velocity_for(0.5), 0.25, 12));
   c.erase("timing");
   EXPECT_NE(a.dump(), c.dump());  // another seed: other orientations
 }
@@ -104,19 +104,19 @@ TEST(Collide, GrazingPathThatCannotTouchIsAMiss) {
     if (!set_up(small_spec(20, 100.0, 0.97, s)).will_touch) seed = s;
   }
   ASSERT_NE(seed, 0u) << "no missing orientation among 40 seeds";
-  const auto r = collide(small_spec(20, 100.0, 0.97, seed));
+  const auto r = collide_json(small_spec(20, 100.0, 0.97, seed));
   EXPECT_FALSE(r["touched"].get<bool>());
   EXPECT_EQ(r["classification"].get<std::string>(), "miss");
   EXPECT_EQ(r["n_fragments"].get<std::size_t>(), 2u);
 }
 
 TEST(Collide, RejectsBadInput) {
-  EXPECT_THROW((void)collide(small_spec(5, -1.0)), Error);
-  EXPECT_THROW((void)collide(small_spec(5, std::nan(""))), Error);
-  EXPECT_THROW((void)collide(small_spec(5, 100.0, 1.0)), Error);
+  EXPECT_THROW((void)collide_json(small_spec(5, -1.0)), Error);
+  EXPECT_THROW((void)collide_json(small_spec(5, std::nan(""))), Error);
+  EXPECT_THROW((void)collide_json(small_spec(5, 100.0, 1.0)), Error);
   CollisionSpec s = small_spec(5, 100.0);
   s.material.radius = -1.0;
-  EXPECT_THROW((void)collide(s), Error);
+  EXPECT_THROW((void)collide_json(s), Error);
 }
 
 TEST(Collide, RelaxedAggregateLeftAloneKeepsItsContactsAndShape) {
@@ -140,7 +140,7 @@ TEST(Collide, SimulatedTimeLimitIsReportedNotHidden) {
   // A limit far too short for the aggregates even to meet: the record says so.
   CollisionSpec s = small_spec(20, 100.0);
   s.max_sim_time = 1e-8;
-  const auto r = collide(s);
+  const auto r = collide_json(s);
   EXPECT_FALSE(r["settled"].get<bool>());
   EXPECT_NE(r["settle_reason"].get<std::string>().find("simulated-time limit"), std::string::npos);
 }
@@ -149,7 +149,7 @@ TEST(Collide, WritesTrajectoryFramesOvitoCanRead) {
   CollisionSpec s = small_spec(10, 300.0);
   s.frames_file = ::testing::TempDir() + "sand_frames.xyz";
   s.frame_every = 500;
-  const auto r = collide(s);
+  const auto r = collide_json(s);
   std::ifstream in(s.frames_file);
   ASSERT_TRUE(in.good());
   std::size_t frames = 0;

@@ -99,7 +99,7 @@ TEST(SetUpWhole, AggregatesThatLostABranchInTheSetUpArriveWhole) {
     spec.velocity = 5.0;  // 0.05 m/s
     spec.b_frac = 0.95;
     spec.seed = c.collision_seed;
-    const auto r = collide(spec);
+    const auto r = collide_json(spec);
     EXPECT_EQ(r["classification"], "miss");
     ASSERT_EQ(r["fragments"].size(), 2u) << r["fragments"].dump();
     for (const auto& f : r["fragments"]) EXPECT_EQ(f["n"].get<std::size_t>(), c.n);

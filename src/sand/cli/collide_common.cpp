@@ -84,39 +84,37 @@ void apply_collide_options(const CollideOptions& o, collision::CollisionSpec& sp
 }
 
 int run_and_report(const CollideOptions& o, collision::CollisionSpec& spec) {
-  const nlohmann::json r = collision::collide(spec);
+  const record::CollisionRecord r = collision::collide(spec);
+  const nlohmann::json j = record::to_json(r);
   if (o.hdf5) analysis::write_frames_hdf5(spec.frames_file, o.out_dir + "/frames.h5");
   if (!o.out_dir.empty()) {
     const std::string path = o.out_dir + "/collision.json";
     std::ofstream f(path);
     if (!f) throw Error("cannot write '" + path + "'");
-    f << r.dump(2) << '\n';
+    f << j.dump(2) << '\n';
   }
   if (o.json) {
-    std::cout << r.dump(2) << '\n';
+    std::cout << j.dump(2) << '\n';
     return 0;
   }
-  const auto& e = r["energy"];
+  // collide fills every field of the record.
+  const record::Budget& e = r.energy.value().final.value();
   std::printf("collision: N1 = %zu (phi_sigma %.3f), N2 = %zu (phi_sigma %.3f), v = %.4g cm/s, b = %.3g b_max\n",
-              r["N1"].get<std::size_t>(), r["projectile_phi_sigma"].get<double>(), r["N2"].get<std::size_t>(),
-              r["target_phi_sigma"].get<double>(), spec.velocity, spec.b_frac);
-  std::printf("contact model: %s%s (docs/contact-models.md)\n", r["model"]["description"].get<std::string>().c_str(),
+              r.N1, r.projectile_phi_sigma.value(), r.N2, r.target_phi_sigma.value(), spec.velocity, spec.b_frac);
+  std::printf("contact model: %s%s (docs/contact-models.md)\n", r.model["description"].get<std::string>().c_str(),
               spec.engine.model == physics::default_contact_model() ? " (pd09, the default)" : "");
-  std::printf("impact energy E = %.4g erg = %.4g N E_br = %.4g N E_roll\n", r["E"].get<double>(),
-              r["E_over_N_Ebr"].get<double>(), r["E_over_N_Eroll"].get<double>());
+  std::printf("impact energy E = %.4g erg = %.4g N E_br = %.4g N E_roll\n", r.E.value(), r.E_over_N_Ebr.value(),
+              r.E_over_N_Eroll.value());
   std::printf("outcome: %s, %zu fragment(s), largest holds %.1f%% of the mass (phi_sigma %.3f)\n",
-              r["classification"].get<std::string>().c_str(), r["n_fragments"].get<std::size_t>(),
-              100.0 * r["largest_fraction"].get<double>(), r["fragments"][0]["phi_sigma"].get<double>());
-  std::printf("%s after %.4g s simulated (%llu steps of %.3g s), %.1f s wall\n",
-              r["settle_reason"].get<std::string>().c_str(), r["sim_time"].get<double>(),
-              static_cast<unsigned long long>(r["steps"].get<std::uint64_t>()), r["dt"].get<double>(),
-              r["timing"]["wall_seconds"].get<double>());
+              r.classification.value().c_str(), r.n_fragments.value(), 100.0 * r.largest_fraction.value(),
+              r.fragments.front().phi_sigma.value());
+  std::printf("%s after %.4g s simulated (%llu steps of %.3g s), %.1f s wall\n", r.settle_reason.value().c_str(),
+              r.sim_time.value(), static_cast<unsigned long long>(r.steps.value()), r.dt.value(),
+              r.timing.value().wall_seconds);
   std::printf("energy [erg]: rolling %.3g, sliding %.3g, twisting %.3g, breaking %.3g (+ %.3g break cost), "
               "first contact %.3g; budget closes to %.1e of E\n",
-              e["dissipated_rolling"].get<double>(), e["dissipated_sliding"].get<double>(),
-              e["dissipated_twisting"].get<double>(), e["dissipated_breaking"].get<double>(),
-              e["dissipated_breaking_extra"].get<double>(), e["dissipated_first_contact"].get<double>(),
-              e["closure"].get<double>());
+              e.dissipated_rolling, e.dissipated_sliding, e.dissipated_twisting, e.dissipated_breaking,
+              e.dissipated_breaking_extra, e.dissipated_first_contact, r.energy->closure.value());
   if (!o.out_dir.empty()) std::printf("wrote %s/collision.json%s\n", o.out_dir.c_str(),
                                       spec.pictures_prefix.empty() ? "" : " and the pictures");
   return 0;

@@ -1,4 +1,4 @@
-sand_add_stage(collision sand::physics sand::aggregate sand::render Eigen3::Eigen)
+sand_add_stage(collision sand::physics sand::aggregate sand::render sand::record Eigen3::Eigen)
 # The settling test's body-frame phi runs its directions over OpenMP threads (the engine's thread
 # count; summed in a fixed order, so the outcome does not depend on it).
 if(SAND_ENABLE_OPENMP)

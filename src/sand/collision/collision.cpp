@@ -32,25 +32,25 @@ nlohmann::json source_json(const AggregateSource& s) {
           {"seed", g.seed}};
 }
 
-nlohmann::json budget_json(const physics::EnergyBudget& b) {
-  return {{"kinetic_translation", b.kinetic_translation},
-          {"kinetic_rotation", b.kinetic_rotation},
-          {"elastic_normal", b.elastic_normal},
-          {"elastic_rolling", b.elastic_rolling},
-          {"elastic_sliding", b.elastic_sliding},
-          {"elastic_twisting", b.elastic_twisting},
-          {"dissipated_rolling", b.dissipated_rolling},
-          {"dissipated_sliding", b.dissipated_sliding},
-          {"dissipated_twisting", b.dissipated_twisting},
-          {"dissipated_breaking", b.dissipated_breaking},
-          {"dissipated_breaking_extra", b.dissipated_breaking_extra},
-          {"dissipated_first_contact", b.dissipated_first_contact},
-          {"dissipated_damping", b.dissipated_damping},
-          {"event_energy_pending", b.event_energy_pending},
-          {"total", b.total()}};
+record::Budget budget_record(const physics::EnergyBudget& b) {
+  record::Budget r;
+  r.kinetic_translation = b.kinetic_translation;
+  r.kinetic_rotation = b.kinetic_rotation;
+  r.elastic_normal = b.elastic_normal;
+  r.elastic_rolling = b.elastic_rolling;
+  r.elastic_sliding = b.elastic_sliding;
+  r.elastic_twisting = b.elastic_twisting;
+  r.dissipated_rolling = b.dissipated_rolling;
+  r.dissipated_sliding = b.dissipated_sliding;
+  r.dissipated_twisting = b.dissipated_twisting;
+  r.dissipated_breaking = b.dissipated_breaking;
+  r.dissipated_breaking_extra = b.dissipated_breaking_extra;
+  r.dissipated_first_contact = b.dissipated_first_contact;
+  r.dissipated_damping = b.dissipated_damping;
+  r.event_energy_pending = b.event_energy_pending;
+  r.total = b.total();  // with the relaxation's loss, which is not a channel of the record
+  return r;
 }
-
-nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 
 void write_frame(std::ofstream& out, const physics::System& sys, std::span<const int> labels, std::size_t n1) {
   const auto x = sys.positions();
@@ -64,33 +64,32 @@ void write_frame(std::ofstream& out, const physics::System& sys, std::span<const
 }
 
 /// The record's inputs and the collision's scales, before anything runs.
-nlohmann::json record_header(const CollisionSpec& spec, const SetUp& set, const DerivedConstants& dc,
-                             double impact_energy) {
+record::CollisionRecord record_header(const CollisionSpec& spec, const SetUp& set, const DerivedConstants& dc,
+                                      double impact_energy) {
   const std::size_t n1 = set.n1, n2 = set.n2;
-  nlohmann::json out;
-  out["program"] = program_info();
-  out["material"] = material_json(spec.material);
-  out["model"] = physics::model_json(spec.engine.model, spec.engine.break_cost, dc);  // its registry row
-  out["seed"] = spec.seed;
-  out["inputs"] = to_json(spec);
-  out["units"] = "cgs: cm, g, s, erg, cm/s";
-  out["N1"] = n1;
-  out["N2"] = n2;
-  out["projectile_phi_sigma"] = set.projectile_structure.phi_sigma;
-  out["target_phi_sigma"] = set.target_structure.phi_sigma;
-  out["projectile_r_out"] = set.projectile_structure.r_out;
-  out["target_r_out"] = set.target_structure.r_out;
-  out["phi_sigma_convention"] = set.projectile_structure.area_method;
-  out["b"] = set.impact_parameter;
-  out["b_max"] = set.b_max;
-  out["E"] = impact_energy;
+  record::CollisionRecord out;
+  out.program = program_info();
+  out.material = material_json(spec.material);
+  out.model = physics::model_json(spec.engine.model, spec.engine.break_cost, dc);  // its registry row
+  out.seed = spec.seed;
+  out.inputs = to_json(spec);
+  out.units = "cgs: cm, g, s, erg, cm/s";
+  out.N1 = n1;
+  out.N2 = n2;
+  out.projectile_phi_sigma = set.projectile_structure.phi_sigma;
+  out.target_phi_sigma = set.target_structure.phi_sigma;
+  out.projectile_r_out = set.projectile_structure.r_out;
+  out.target_r_out = set.target_structure.r_out;
+  out.phi_sigma_convention = set.projectile_structure.area_method;
+  out.b = set.impact_parameter;
+  out.b_max = set.b_max;
+  out.E = impact_energy;
   const ScaledEnergies se =
       scale_energy(impact_energy, static_cast<double>(n1), static_cast<double>(n2), dc.E_br, dc.E_roll);
-  out["E_over_N_Ebr"] = se.E_over_N_Ebr;
-  out["E_over_N_Eroll"] = se.E_over_N_Eroll;
-  out["E_over_Nmu_Ebr"] = se.E_over_Nmu_Ebr;
-  out["E_over_Eroll"] = se.E_over_Eroll;
-
+  out.E_over_N_Ebr = se.E_over_N_Ebr;
+  out.E_over_N_Eroll = se.E_over_N_Eroll;
+  out.E_over_Nmu_Ebr = se.E_over_Nmu_Ebr;
+  out.E_over_Eroll = se.E_over_Eroll;
   return out;
 }
 
@@ -256,7 +255,7 @@ RunOutcome run_until_settled(physics::System& sys, const CollisionSpec& spec, co
 
 /// The fragments at the end: measured, largest first, classified.
 struct FragmentTable {
-  nlohmann::json fragments = nlohmann::json::array();
+  std::vector<record::FragmentRecord> fragments;
   std::vector<std::size_t> sizes;  // largest first
   std::vector<int> labels;         // fragment label of every monomer (connected_components order)
   double internal_kinetic = 0.0;   // [erg]
@@ -286,7 +285,7 @@ FragmentTable final_fragments(const physics::System& sys, const CollisionSpec& s
     members[static_cast<std::size_t>(labels[i])].push_back(x[i]);
     if (i < n1) ++from_projectile[static_cast<std::size_t>(labels[i])];
   }
-  nlohmann::json& fragments = table.fragments;
+  std::vector<record::FragmentRecord>& fragments = table.fragments;
   std::vector<std::size_t>& sizes = table.sizes;
   std::vector<std::size_t> sizes_from_projectile;
   ShapeSummary final_shape;
@@ -298,15 +297,17 @@ FragmentTable final_fragments(const physics::System& sys, const CollisionSpec& s
     aggregate::MeasureOptions mo;
     mo.orientations = piece.size() > 1 ? set.measure_orientations : 1;
     const auto s = aggregate::measure(piece, mo);
-    fragments.push_back({{"n", motion[f].n},
-                         {"mass", static_cast<double>(motion[f].n) * dc.mass},
-                         {"phi_sigma", s.phi_sigma},
-                         {"r_out", s.r_out},
-                         {"r_g", s.r_g},
-                         {"r_sigma", s.r_sigma},
-                         {"from_projectile", from_projectile[f]},
-                         {"velocity", vec_json(motion[f].velocity)},
-                         {"speed", norm(motion[f].velocity)}});
+    record::FragmentRecord fr;
+    fr.n = motion[f].n;
+    fr.mass = static_cast<double>(motion[f].n) * dc.mass;
+    fr.phi_sigma = s.phi_sigma;
+    fr.r_out = s.r_out;
+    fr.r_g = s.r_g;
+    fr.r_sigma = s.r_sigma;
+    fr.from_projectile = from_projectile[f];
+    fr.velocity = motion[f].velocity;
+    fr.speed = norm(motion[f].velocity);
+    fragments.push_back(fr);
     sizes.push_back(motion[f].n);
     sizes_from_projectile.push_back(from_projectile[f]);
     internal_kinetic += motion[f].internal_kinetic;
@@ -347,9 +348,11 @@ nlohmann::json to_json(const CollisionSpec& spec) {
           {"max_wall_seconds", spec.max_wall_seconds}};
 }
 
-nlohmann::json collide(const CollisionSpec& spec) { return collide(spec, CollideHooks{}); }
+record::CollisionRecord collide(const CollisionSpec& spec) { return collide(spec, CollideHooks{}); }
 
-nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
+nlohmann::json collide_json(const CollisionSpec& spec) { return record::to_json(collide(spec)); }
+
+record::CollisionRecord collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto wall_seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -369,7 +372,7 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   const double mu = dc.mass * reduced_n;
   const double impact_energy = 0.5 * mu * spec.velocity * spec.velocity;  // [erg]
 
-  nlohmann::json out = record_header(spec, set, dc, impact_energy);
+  record::CollisionRecord out = record_header(spec, set, dc, impact_energy);
 
   physics::System& sys = *set.system;
   const double dt = sys.dt();
@@ -406,42 +409,36 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   const physics::EnergyBudget final_budget = sys.energy();
   const Vec3 p1 = sys.momentum(), l1 = sys.angular_momentum();
   const double momentum_scale = mu * spec.velocity;
-  out["fragments"] = table.fragments;
-  out["n_fragments"] = sizes.size();
-  out["largest_fraction"] = static_cast<double>(sizes.front()) / static_cast<double>(n);
-  out["classification"] = table.classification;
-  out["touched"] = touched;
-  out["settled"] = settle_reason.rfind("not settled", 0) != 0;
-  out["settle_reason"] = settle_reason;
-  out["settling"] = {{"quiet_window", quiet_window},
-                     {"phi_tolerance", settling::kPhiTolerance},
-                     {"large_fraction", settling::kLargeFraction},
-                     {"large_mass_tolerance", settling::kLargeMassTolerance},
-                     {"count_tolerance", settling::kCountTolerance},
-                     {"small_mass_tolerance", settling::kSmallMassTolerance},
-                     {"max_sim_time", max_time},
-                     {"pairs_meeting_after_limit", pairs_meeting_later},
-                     {"units", "s"}};
-  out["touching_phi_sigma"] = set.touching_shape.phi_sigma;
-  out["sim_time"] = sys.time() - set.relax_time;
-  out["relax_time"] = set.relax_time;
-  out["dt"] = dt;
-  out["steps"] = sys.step_count() - set.relax_steps;
-  out["contacts_made"] = sys.contacts_made() - made0;
-  out["contacts_broken"] = sys.contacts_broken() - broken0;
-  out["breaks_refused"] = sys.breaks_refused();
-  out["energy"] = {{"impact", impact_energy},
-                   {"initial", budget_json(initial)},
-                   {"final", budget_json(final_budget)},
-                   {"internal_kinetic", table.internal_kinetic},
-                   {"closure", (final_budget.total() - initial.total()) / impact_energy}};
-  // Flat copies of the dissipated channels for sweeps and tables.
-  for (const auto& key : {"dissipated_rolling", "dissipated_sliding", "dissipated_twisting", "dissipated_breaking",
-                          "dissipated_breaking_extra", "dissipated_first_contact", "dissipated_damping"}) {
-    out["energy"][key] = out["energy"]["final"][key];
-  }
-  out["conservation"] = {{"momentum_drift", norm(p1 - p0) / momentum_scale},
-                         {"angular_momentum_drift", norm(l1 - l0) / (momentum_scale * std::max(r_sum, 1e-30))}};
+  out.fragments = table.fragments;
+  out.n_fragments = sizes.size();
+  out.largest_fraction = static_cast<double>(sizes.front()) / static_cast<double>(n);
+  out.classification = table.classification;
+  out.touched = touched;
+  out.settled = settle_reason.rfind("not settled", 0) != 0;
+  out.settle_reason = settle_reason;
+  record::Settling& st = out.settling.emplace();
+  st.quiet_window = quiet_window;
+  st.phi_tolerance = settling::kPhiTolerance;
+  st.large_fraction = settling::kLargeFraction;
+  st.large_mass_tolerance = settling::kLargeMassTolerance;
+  st.count_tolerance = settling::kCountTolerance;
+  st.small_mass_tolerance = settling::kSmallMassTolerance;
+  st.max_sim_time = max_time;
+  st.pairs_meeting_after_limit = pairs_meeting_later;
+  st.units = "s";
+  out.touching_phi_sigma = set.touching_shape.phi_sigma;
+  out.sim_time = sys.time() - set.relax_time;
+  out.relax_time = set.relax_time;
+  out.dt = dt;
+  out.steps = sys.step_count() - set.relax_steps;
+  out.contacts_made = sys.contacts_made() - made0;
+  out.contacts_broken = sys.contacts_broken() - broken0;
+  out.breaks_refused = sys.breaks_refused();
+  // The flat copies of the dissipated channels (for sweeps and tables) are written from final.
+  out.energy = record::Energy{impact_energy, budget_record(initial), budget_record(final_budget),
+                              table.internal_kinetic, (final_budget.total() - initial.total()) / impact_energy};
+  out.conservation = record::Conservation{norm(p1 - p0) / momentum_scale,
+                                          norm(l1 - l0) / (momentum_scale * std::max(r_sum, 1e-30))};
   double pictures_seconds = 0;
   if (!spec.pictures_prefix.empty()) {
     const double p0w = wall_seconds();
@@ -452,17 +449,18 @@ nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks) {
   // Where the wall time went: set-up (loading, measures, placement), relaxation, the steps
   // themselves, the settling checks between them (fragments, phi, frames), the final fragment
   // table (their measures) and the pictures; the record's own writing comes after this.
-  out["timing"] = {{"wall_seconds", wall},
-                   {"set_up_seconds", set.prepare_seconds},
-                   {"relax_seconds", set.relax_seconds},
-                   {"step_seconds", run.step_seconds},
-                   {"settle_check_seconds", run.run_seconds - run.step_seconds},
-                   {"final_fragments_seconds", final_seconds},
-                   {"pictures_seconds", pictures_seconds},
-                   {"relax_steps", set.relax_steps},
-                   {"monomer_steps_per_second",
-                    wall > 0 ? static_cast<double>(n) * static_cast<double>(sys.step_count()) / wall : 0.0},
-                   {"units", "s"}};
+  record::Timing& tm = out.timing.emplace();
+  tm.wall_seconds = wall;
+  tm.set_up_seconds = set.prepare_seconds;
+  tm.relax_seconds = set.relax_seconds;
+  tm.step_seconds = run.step_seconds;
+  tm.settle_check_seconds = run.run_seconds - run.step_seconds;
+  tm.final_fragments_seconds = final_seconds;
+  tm.pictures_seconds = pictures_seconds;
+  tm.relax_steps = set.relax_steps;
+  tm.monomer_steps_per_second =
+      wall > 0 ? static_cast<double>(n) * static_cast<double>(sys.step_count()) / wall : 0.0;
+  tm.units = "s";
   return out;
 }
 

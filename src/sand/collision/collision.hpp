@@ -1,7 +1,8 @@
 #pragma once
 /// \file collision.hpp
 /// One collision of two aggregates: set-up, run to a settled outcome, fragments. The result is
-/// a JSON record (one line of a sweep's results file); its keys are documented in
+/// a record (record/collision_record.hpp), whose one serializer makes the JSON of
+/// `sand collide --json` and of a sweep's results line; its keys are documented in
 /// docs/collision.md.
 #include <cstdint>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "sand/aggregate/generate.hpp"
 #include "sand/core/material.hpp"
 #include "sand/physics/system.hpp"
+#include "sand/record/collision_record.hpp"
 
 namespace sand::collision {
 
@@ -43,7 +45,9 @@ struct CollisionSpec {
 [[nodiscard]] nlohmann::json to_json(const CollisionSpec& spec);
 
 /// Runs the collision and returns its record. Throws sand::Error on bad input.
-[[nodiscard]] nlohmann::json collide(const CollisionSpec& spec);
+[[nodiscard]] record::CollisionRecord collide(const CollisionSpec& spec);
+/// The same as its JSON: record::to_json(collide(spec)).
+[[nodiscard]] nlohmann::json collide_json(const CollisionSpec& spec);
 
 /// Optional hooks for library callers (the Python package); the CLI and sweeps use none.
 struct CollideHooks {
@@ -58,6 +62,6 @@ struct CollideHooks {
   std::vector<Vec3>* final_velocities = nullptr;
   std::vector<int>* fragment_of = nullptr;
 };
-[[nodiscard]] nlohmann::json collide(const CollisionSpec& spec, const CollideHooks& hooks);
+[[nodiscard]] record::CollisionRecord collide(const CollisionSpec& spec, const CollideHooks& hooks);
 
 }  // namespace sand::collision

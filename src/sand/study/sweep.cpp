@@ -23,16 +23,16 @@ std::string format_duration(double s) {
   return fmt::format("{}s", t);
 }
 
-nlohmann::json make_record(const Study& study, const Task& task, nlohmann::json result) {
-  if (!result.is_object()) throw Error(fmt::format("task {}: the collision did not return a JSON object", task.id));
-  result["task"] = task.to_json(study);
-  if (!result.contains("program")) result["program"] = program_info();
-  if (!result.contains("seed")) result["seed"] = task.seed;
-  return result;
+nlohmann::json make_record(const Study& study, const Task& task, record::CollisionRecord result) {
+  if (!result.extra.is_object()) result.extra = nlohmann::json::object();
+  result.extra["task"] = task.to_json(study);
+  if (result.program.is_null()) result.program = program_info();
+  if (!result.seed) result.seed = task.seed;
+  return record::to_json(result);
 }
 
 Runner fake_runner(double seconds) {
-  return [seconds](const collision::CollisionSpec& spec) -> nlohmann::json {
+  return [seconds](const collision::CollisionSpec& spec) -> record::CollisionRecord {
     Rng rng(spec.seed);
     const double cost = seconds * (0.5 + rng.uniform());
     if (cost > 0) std::this_thread::sleep_for(std::chrono::duration<double>(cost));
@@ -64,29 +64,34 @@ Runner fake_runner(double seconds) {
       pieces.push_back(left);
     }
     std::sort(pieces.rbegin(), pieces.rend());
-    nlohmann::json frags = nlohmann::json::array();
+    record::CollisionRecord r;
     for (std::size_t p : pieces) {
       const double phi = std::min(1.0, std::pow(static_cast<double>(p), -1.0 / 3.0));
-      frags.push_back({{"n", p}, {"mass", static_cast<double>(p) * d.mass}, {"phi_sigma", phi},
-                       {"r_out", spec.material.radius * std::cbrt(static_cast<double>(p) / phi)},
-                       {"velocity", {0.0, 0.0, 0.0}}});
+      record::FragmentRecord f;
+      f.n = p;
+      f.mass = static_cast<double>(p) * d.mass;
+      f.phi_sigma = phi;
+      f.r_out = spec.material.radius * std::cbrt(static_cast<double>(p) / phi);
+      f.velocity = Vec3{};
+      r.fragments.push_back(f);
     }
-    return {{"fake", true},
-            {"fragments", frags},
-            {"largest_fraction", static_cast<double>(pieces.front()) / n},
-            {"classification", x > 1 ? "fragmentation" : (x > 0.05 ? "erosion" : "hit-and-stick")},
-            {"energy", {{"impact", e}}},
-            {"E_over_N_Ebr", x},
-            {"E_over_N_Eroll", se.E_over_N_Eroll},
-            {"E_over_Nmu_Ebr", se.E_over_Nmu_Ebr},
-            {"N1", n1},
-            {"N2", n2},
-            {"projectile_phi_sigma", 0.2},
-            {"target_phi_sigma", 0.2},
-            {"settled", true},
-            {"seed", spec.seed},
-            {"material", material_json(spec.material)},
-            {"program", program_info()}};
+    r.extra = {{"fake", true}};
+    r.largest_fraction = static_cast<double>(pieces.front()) / n;
+    r.classification = x > 1 ? "fragmentation" : (x > 0.05 ? "erosion" : "hit-and-stick");
+    r.energy = record::Energy{};
+    r.energy->impact = e;
+    r.E_over_N_Ebr = x;
+    r.E_over_N_Eroll = se.E_over_N_Eroll;
+    r.E_over_Nmu_Ebr = se.E_over_Nmu_Ebr;
+    r.N1 = n1;
+    r.N2 = n2;
+    r.projectile_phi_sigma = 0.2;
+    r.target_phi_sigma = 0.2;
+    r.settled = true;
+    r.seed = spec.seed;
+    r.material = material_json(spec.material);
+    r.program = program_info();
+    return r;
   };
 }
 

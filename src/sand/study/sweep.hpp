@@ -20,11 +20,12 @@
 namespace sand::study {
 
 /// Runs one collision and returns its record (sand::collision::collide in production).
-using Runner = std::function<nlohmann::json(const collision::CollisionSpec&)>;
+using Runner = std::function<record::CollisionRecord(const collision::CollisionSpec&)>;
 
-/// The result line of a task: the runner's record plus "task" (Task::to_json) and, if the
-/// runner did not set them, "program" and "seed".
-[[nodiscard]] nlohmann::json make_record(const Study& study, const Task& task, nlohmann::json result);
+/// The result line of a task: the runner's record plus "task" (Task::to_json, kept in the
+/// record's extra keys) and, if the runner did not set them, "program" and "seed"; as JSON from
+/// the record's one serializer (record::to_json).
+[[nodiscard]] nlohmann::json make_record(const Study& study, const Task& task, record::CollisionRecord result);
 
 /// A toy stand-in for collide() used by tests and `sand sweep --fake SECONDS`: sleeps
 /// `seconds` x (0.5 ... 1.5) (a deterministic spread, so tasks differ in cost) and returns a
