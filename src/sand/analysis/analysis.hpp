@@ -88,7 +88,9 @@ struct Collision {
   [[nodiscard]] double n_total() const { return n1 + n2; }
 };
 
-/// Throws sand::Error naming the missing key.
+/// A results line as a Collision: the record's fields through its one reader
+/// (record::record_from_json), the study's "task" from the keys it keeps untyped. Throws
+/// sand::Error naming the missing or malformed key.
 [[nodiscard]] Collision collision_from_record(const nlohmann::json& record);
 
 

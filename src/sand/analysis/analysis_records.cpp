@@ -9,6 +9,7 @@
 
 #include "sand/analysis/analysis.hpp"
 #include "sand/core/error.hpp"
+#include "sand/record/collision_record.hpp"
 
 namespace sand::analysis {
 namespace {
@@ -21,10 +22,14 @@ double num_or(const nlohmann::json& j, const char* key, double fallback) {
 
 }  // namespace
 
-Collision collision_from_record(const nlohmann::json& r) {
+Collision collision_from_record(const nlohmann::json& j) {
+  // The record's typed fields through its one reader (record/collision_record.hpp), which names
+  // a missing N1, N2 or fragment n; the study's task is among the keys it keeps untyped.
+  const record::CollisionRecord r = record::record_from_json(j);
   Collision c;
-  if (!r.contains("task") || !r["task"].is_object()) throw Error("results record without \"task\"");
-  const auto& t = r["task"];
+  const nlohmann::json* task = r.extra.is_object() && r.extra.contains("task") ? &r.extra["task"] : nullptr;
+  if (!task || !task->is_object()) throw Error("results record without \"task\"");
+  const auto& t = *task;
   c.id = t.value("id", std::string());
   c.class_name = t.value("class", std::string("?"));
   c.phi_label = num_or(t, "phi", 0.0);
@@ -32,24 +37,23 @@ Collision collision_from_record(const nlohmann::json& r) {
   c.b_frac = num_or(t, "b_frac", 0.0);
   c.orientation = t.value("orientation", 0);
   c.realisation = t.value("realisation", 0);
-  c.miss = r.contains("classification") && r["classification"].is_string() && r["classification"] == "miss";
-  if (r.contains("classification") && r["classification"].is_string()) c.classification = r["classification"].get<std::string>();
-  c.settled = !r.contains("settled") || !r["settled"].is_boolean() || r["settled"].get<bool>();
-  c.fake = r.contains("fake") && r["fake"].is_boolean() && r["fake"].get<bool>();
+  c.classification = r.classification.value_or(std::string());
+  c.miss = c.classification == "miss";
+  c.settled = r.settled.value_or(true);
+  const auto fake = r.extra.find("fake");
+  c.fake = fake != r.extra.end() && fake->is_boolean() && fake->get<bool>();
   if (t.contains("model") && t["model"].is_string()) c.model = t["model"].get<std::string>();
-  else if (r.contains("model") && r["model"].is_object())  // the family's runs differ by beta: its description
-    c.model = r["model"].value("description", r["model"].value("name", std::string()));
-  if (r.contains("program") && r["program"].is_object())
-    c.version = r["program"].value("version", std::string("?")) + " (" + r["program"].value("git", std::string("?")) + ")";
-  if (r.contains("material") && r["material"].is_object())
-    c.material = fmt::format("{} {:.6g}", r["material"].value("name", std::string("?")), num_or(r["material"], "radius", NAN));
-  c.n1 = num_or(r, "N1", num_or(t, "N1", NAN));
-  c.n2 = num_or(r, "N2", num_or(t, "N2", NAN));
-  if (!std::isfinite(c.n1) || !std::isfinite(c.n2) || c.n1 <= 0 || c.n2 <= 0)
-    throw Error(fmt::format("results record {}: no monomer counts N1, N2", c.id));
+  else if (r.model.is_object())  // the family's runs differ by beta: its description
+    c.model = r.model.value("description", r.model.value("name", std::string()));
+  if (r.program.is_object())
+    c.version = r.program.value("version", std::string("?")) + " (" + r.program.value("git", std::string("?")) + ")";
+  if (r.material.is_object())
+    c.material = fmt::format("{} {:.6g}", r.material.value("name", std::string("?")), num_or(r.material, "radius", NAN));
+  c.n1 = static_cast<double>(r.N1);
+  c.n2 = static_cast<double>(r.N2);
   c.mass_ratio = num_or(t, "mass_ratio", c.n1 / c.n2);
   if (!std::isfinite(c.velocity)) throw Error(fmt::format("results record {}: no task.velocity", c.id));
-  const double p1 = num_or(r, "projectile_phi_sigma", NAN), p2 = num_or(r, "target_phi_sigma", NAN);
+  const double p1 = r.projectile_phi_sigma.value_or(NAN), p2 = r.target_phi_sigma.value_or(NAN);
   c.phi_ini = (std::isfinite(p1) && std::isfinite(p2)) ? (c.n1 * p1 + c.n2 * p2) / (c.n1 + c.n2) : NAN;
   c.phi_reference = std::min(c.n1, c.n2) / std::max(c.n1, c.n2) < FitOptions::kLocalMassRatio ? (c.n1 > c.n2 ? p1 : p2)
                                                                                                : c.phi_ini;
@@ -62,24 +66,18 @@ Collision collision_from_record(const nlohmann::json& r) {
     c.e_over_n_eroll = e / (n * e_roll);
     c.e_over_nmu_ebr = e / (nmu * e_br);
   } else {
-    c.e_over_n_ebr = num_or(r, "E_over_N_Ebr", NAN);
-    c.e_over_n_eroll = num_or(r, "E_over_N_Eroll", NAN);
-    c.e_over_nmu_ebr = num_or(r, "E_over_Nmu_Ebr", NAN);
+    c.e_over_n_ebr = r.E_over_N_Ebr.value_or(NAN);
+    c.e_over_n_eroll = r.E_over_N_Eroll.value_or(NAN);
+    c.e_over_nmu_ebr = r.E_over_Nmu_Ebr.value_or(NAN);
   }
-  if (!r.contains("fragments") || !r["fragments"].is_array() || r["fragments"].empty())
-    throw Error(fmt::format("results record {}: no fragments", c.id));
-  for (const auto& f : r["fragments"]) {
+  for (const auto& f : r.fragments) {
     Fragment fr;
-    fr.x = num_or(f, "n", NAN);
-    if (!std::isfinite(fr.x) && std::isfinite(m0)) fr.x = num_or(f, "mass", NAN) / m0;
-    if (!(fr.x > 0)) throw Error(fmt::format("results record {}: a fragment without a monomer count n", c.id));
-    fr.phi = num_or(f, "phi_sigma", NAN);
-    fr.from_projectile = num_or(f, "from_projectile", NAN);
+    fr.x = static_cast<double>(f.n);
+    fr.phi = f.phi_sigma.value_or(NAN);
+    fr.from_projectile = f.from_projectile ? static_cast<double>(*f.from_projectile) : NAN;
     // A compacted record (scripts/compact_results.py) lists equal small fragments once, with
     // their number in "count".
-    fr.weight = num_or(f, "count", 1.0);
-    if (!(fr.weight >= 1.0) || fr.weight != std::floor(fr.weight))
-      throw Error(fmt::format("results record {}: a fragment count must be a whole number >= 1", c.id));
+    fr.weight = static_cast<double>(f.count);
     c.fragments.push_back(fr);
   }
   if (!std::isfinite(c.phi_ini)) {  // fall back to the nominal class value
