@@ -208,3 +208,18 @@ TEST(Results, SeveralFilesInOrderWithTheirStudyName) {
     EXPECT_NE(std::string(err.what()).find("no results yet"), std::string::npos) << err.what();
   }
 }
+
+// The fake runner's record goes through the record's one serializer too, holds only the keys it
+// always had (with "fake" among the untyped ones) and reads back to the same line.
+TEST(Sweep, FakeRecordsReadBackToTheSameLine) {
+  const auto st = sand::study::parse_study(kFakeStudy, "pool.toml");
+  const auto tasks = sand::study::expand(st);
+  const nlohmann::json j = sand::study::make_record(st, tasks.at(5), sand::study::fake_runner(0.0)(tasks.at(5).spec));
+  EXPECT_EQ(j["fake"], true);
+  EXPECT_EQ(j["task"]["id"], tasks.at(5).id);
+  EXPECT_TRUE(j.contains("program"));
+  for (const char* k : {"settling", "timing", "touched", "inputs", "model"}) EXPECT_FALSE(j.contains(k)) << k;
+  EXPECT_EQ(j["energy"].size(), 1u);  // "impact" only
+  EXPECT_EQ(sand::record::to_json(sand::record::record_from_json(j)).dump(), j.dump());
+  EXPECT_EQ(sand::analysis::collision_from_record(j).fake, true);
+}
