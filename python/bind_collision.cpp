@@ -1,4 +1,5 @@
-// sand._sand, collisions: collide (the record of `sand collide --json` plus per-monomer arrays).
+// sand._sand, collisions: collide (the record of `sand collide --json` plus per-monomer arrays) and
+// read_record (a record through its one reader and serializer).
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
@@ -20,6 +22,7 @@
 #include "sand/core/material.hpp"
 #include "sand/physics/contact_model.hpp"
 #include "sand/physics/engine_options.hpp"
+#include "sand/record/collision_record.hpp"
 
 namespace py = pybind11;
 using nlohmann::json;
@@ -103,6 +106,22 @@ py::dict collide_py(const py::object& a, const py::object& b, double v, double b
   return out;
 }
 
+// A record (a dict, or the JSON text of a results line) read by the record's one reader and
+// written again by its one serializer: checked, and the dict sand.collide gives for it.
+py::dict read_record_py(const py::object& record) {
+  json j;
+  try {
+    if (py::isinstance<py::str>(record)) j = json::parse(record.cast<std::string>());
+    else if (py::isinstance<py::dict>(record)) j = sand_py::from_py(record);
+    else
+      throw sand::Error(fmt::format("record: expected a dict or a JSON string, got {}",
+                                    std::string(py::str(py::type::of(record).attr("__name__")))));
+  } catch (const json::exception& e) {
+    throw sand::Error(fmt::format("record: not valid JSON ({})", e.what()));
+  }
+  return sand_py::to_py(sand::record::to_json(sand::record::record_from_json(j))).cast<py::dict>();
+}
+
 }  // namespace
 
 void bind_collision(py::module_& m) {
@@ -111,4 +130,7 @@ void bind_collision(py::module_& m) {
         py::arg("tvis"), py::arg("max_time"), py::arg("max_wall"), py::arg("frames"), py::arg("frame_every"),
         py::arg("pictures"), py::arg("progress"), py::arg("arrays"),
         "one collision: the record of `sand collide --json`, with the per-monomer arrays if `arrays`");
+  m.def("read_record", &read_record_py, py::arg("record"),
+        "a collision record (a dict, or one line of a results file) read and written again by the record's "
+        "reader and serializer: the same dict sand.collide gives; sand.Error names a missing or malformed key");
 }

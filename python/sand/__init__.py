@@ -27,6 +27,7 @@ import numpy as _np
 
 from . import _sand
 from ._sand import Error, Material, parse_contact_model, generator_methods, program_info, have_hdf5, validation_names
+from ._sand import read_record
 from ._aggregate import Aggregate, to_ase, from_ase, check_radius as _check_radius
 from ._errors import MissingFileError, SweepError, PathLike, need_file as _need_file
 from . import recipe
@@ -34,8 +35,8 @@ from . import recipe
 __all__ = [
     "Error", "MissingFileError", "SweepError", "Material", "contact_models", "parse_contact_model", "model_energies",
     "validate", "validation_names", "generator_methods", "program_info", "Aggregate", "generate", "read_xyz",
-    "write_xyz", "measure", "render", "to_ase", "from_ase", "collide", "sweep", "analyse", "growth", "recipe",
-    "quantity", "have_hdf5",
+    "write_xyz", "measure", "render", "to_ase", "from_ase", "collide", "read_record", "sweep", "analyse", "growth",
+    "recipe", "quantity", "have_hdf5",
 ]
 
 __version__: str = program_info().get("version", "unknown")

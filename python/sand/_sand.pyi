@@ -2,7 +2,7 @@
 # hand. tests/python/test_stubs.py checks them against the module: every public name and member
 # has a stub here and every stub a name there, with the same parameter names, so an added,
 # renamed or removed binding fails the test until this file follows. Units are cgs.
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -119,6 +119,7 @@ def collide(a: Any, b: Any, v: float, b_frac: float, seed: int, material: Materi
             dt: float, dt_fraction: float, tvis: float, max_time: float, max_wall: float, frames: str,
             frame_every: int, pictures: str, progress: Optional[Callable[[float, float], Optional[bool]]],
             arrays: bool) -> Dict[str, Any]: ...
+def read_record(record: Union[str, Dict[str, Any]]) -> Dict[str, Any]: ...
 
 # --- studies ---------------------------------------------------------------------------------
 def sweep(study: str, out: str, jobs: int, fake: float, interval: float, errors: str, tty: bool) -> Dict[str, Any]: ...

@@ -188,6 +188,26 @@ def test_collide_matches_the_cli_and_returns_consistent_arrays():
         np.testing.assert_allclose(v, f["velocity"], rtol=1e-9, atol=1e-9 * np.abs(v).max())
 
 
+def test_read_record_gives_back_the_record_and_names_what_is_missing():
+    r = sand.collide("pca:n=12,seed=3", "pca:n=12,seed=4", v="0.5m/s", seed=2, arrays=False)
+    assert sand.read_record(r) == r  # the dict is the record's serializer's, read back unchanged
+    line = json.dumps(r)
+    assert sand.read_record(line) == r
+    with open(os.path.join(SOURCE, "data", "studies", "results", "calibration-scan", "beta0.4-local.jsonl")) as f:
+        committed = json.loads(f.readline())
+    assert sand.read_record(committed) == committed
+    bad = dict(r)
+    del bad["N1"]
+    with pytest.raises(sand.Error, match="no monomer count N1"):
+        sand.read_record(bad)
+    bad = json.loads(line)
+    del bad["fragments"][0]["n"]
+    with pytest.raises(sand.Error, match=r"fragment 0 \(counting from 0\) has no monomer count n"):
+        sand.read_record(bad)
+    with pytest.raises(sand.Error, match="not valid JSON"):
+        sand.read_record("{")
+
+
 def test_collide_arrays_in_equal_files_in(tmp_path):
     a = sand.generate("pca", 12, seed=7)
     b = sand.generate("pca", 14, seed=8)
