@@ -19,6 +19,7 @@
 #include "sand/aggregate/structure.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
+#include "sand/render/measured_scene.hpp"
 #include "sand/render/render.hpp"
 
 namespace py = pybind11;
@@ -88,31 +89,19 @@ py::dict render_py(const std::vector<py::tuple>& aggregates, const std::string& 
     } else if (colour_by == "components") {
       s.labels = sand::aggregate::touching_components(agg);
     }
-    std::string caption = i < captions.size() ? captions[i] : std::string();
     const sand::Vec3& vd = s.options.view_dir;
     json entry{{"n", agg.size()}, {"monomer_radius", agg.monomer_radius}, {"view", {vd.x, vd.y, vd.z}}};
     if (t[2].is_none()) entry["in_memory"] = true;
     else entry["file"] = t[2].cast<std::string>();
+    s.options.caption = i < captions.size() ? captions[i] : std::string();
     if (need_measure) {
       sand::aggregate::Structure st;
       {
         py::gil_scoped_release release;
         st = sand::aggregate::measure(agg, mopt);
       }
-      s.options.r_out = st.r_out;
-      s.options.r_sigma = st.r_sigma;
-      s.options.draw_r_out = circles;
-      s.options.draw_r_sigma = circles;
-      if (annotate) {
-        const std::string phi = fmt::format("\\phi_\\sigma = {:.3f}", st.phi_sigma);
-        caption = caption.empty() ? phi : caption + ", " + phi;
-      }
-      entry["r_out"] = st.r_out;
-      entry["r_sigma"] = st.r_sigma;
-      entry["phi_sigma"] = st.phi_sigma;
-      entry["area_method"] = st.area_method;
+      sand::render::add_measures(s, entry, st, circles, annotate);
     }
-    s.options.caption = caption;
     inputs.push_back(entry);
     scenes.push_back(std::move(s));
   }

@@ -16,6 +16,7 @@
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
 #include "sand/core/provenance.hpp"
+#include "sand/render/measured_scene.hpp"
 #include "sand/render/render.hpp"
 
 namespace sand::cli {
@@ -101,26 +102,11 @@ void run_render(const RenderArgs& a) {
     s.options = base;
     s.options.view_dir = views[views.size() == 1 ? 0 : i];
     if (a.colour_by == "components") s.labels = aggregate::touching_components(agg);
-    std::string caption = i < a.captions.size() ? a.captions[i] : std::string();
     const Vec3& vd = s.options.view_dir;
     nlohmann::json entry{
         {"file", a.inputs[i]}, {"n", agg.size()}, {"monomer_radius", agg.monomer_radius}, {"view", {vd.x, vd.y, vd.z}}};
-    if (need_measure) {
-      const aggregate::Structure st = aggregate::measure(agg, mopt);
-      s.options.r_out = st.r_out;
-      s.options.r_sigma = st.r_sigma;
-      s.options.draw_r_out = a.circles;
-      s.options.draw_r_sigma = a.circles;
-      if (a.annotate) {
-        const std::string phi = fmt::format("\\phi_\\sigma = {:.3f}", st.phi_sigma);
-        caption = caption.empty() ? phi : caption + ", " + phi;
-      }
-      entry["r_out"] = st.r_out;
-      entry["r_sigma"] = st.r_sigma;
-      entry["phi_sigma"] = st.phi_sigma;
-      entry["area_method"] = st.area_method;
-    }
-    s.options.caption = caption;
+    s.options.caption = i < a.captions.size() ? a.captions[i] : std::string();
+    if (need_measure) render::add_measures(s, entry, aggregate::measure(agg, mopt), a.circles, a.annotate);
     files.push_back(entry);
     scenes.push_back(std::move(s));
   }
