@@ -1,4 +1,6 @@
-// Loads the recipe tables shipped with sand (the seed's, data/recipe) and evaluates one
+// Loads the recipe tables shipped with sand (the seed's, data/recipe, and sand's over the mass
+// ratio in data/recipe/mass-ratio, whose branch the default rule takes first; pass
+// sand::recipe::BranchRule::seed as a third argument for the seed's rule) and evaluates one
 // collision: two quartz aggregates of 1000 monomers, phi = 0.17 each, at 1.5 m/s (between the
 // tables' rows and columns, so the value is interpolated). Prints the aggregates' mass, the
 // branch, whether the look-ups were inside the tables, and the power-law slope q of the

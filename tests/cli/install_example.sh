@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 "$CMAKE" --install "$BIN" --prefix "$P" > "$DIR/install.log" 2>&1 || { cat "$DIR/install.log"; fail "cmake --install"; }
 for f in bin/sand include/sand/recipe/recipe.hpp include/sand/physics/system.hpp include/sand/core/version.hpp \
-         share/sand/recipe/global_q.csv share/sand/recipe/sand-n1000/global_q.csv; do
+         share/sand/recipe/global_q.csv share/sand/recipe/sand-n1000/global_q.csv share/sand/recipe/mass-ratio/M_G.csv; do
   [[ -e $P/$f ]] || fail "$f not installed"
 done
 [[ ! -e $P/include/sand/cli ]] || fail "the program's own headers (cli/) were installed"
@@ -46,7 +46,7 @@ ref=$("$P/bin/sand" recipe --m1 "${m}g" --m2 "${m}g" --phi1 0.17 --phi2 0.17 --v
 import json, sys
 got = dict(line.split(" ", 1) for line in sys.argv[1].splitlines())
 ref = json.loads(sys.argv[2])
-ok = (got["branch"] == ref["branch"] == "global" and got["in_domain"] == "1" and ref["in_domain"]
+ok = (got["branch"] == ref["branch"] == "mass-ratio" and got["in_domain"] == "1" and ref["in_domain"]
       and float(got["q"]) == ref["q"] and -1 < ref["q"] < 0)
 print(f"example: {got['branch']} q = {got['q']}; sand recipe: {ref['branch']} q = {ref['q']!r}")
 sys.exit(0 if ok else 1)

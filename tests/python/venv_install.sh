@@ -25,8 +25,11 @@ for m in (sand, sand_recipe):
 # the recipe reads the tables installed with the package, not the source tree's
 r = sand.recipe.Recipe()
 assert os.path.realpath(r.tables_dir).startswith(venv) and os.path.exists(os.path.join(r.tables_dir, "global_q.csv"))
-assert int(sand_recipe.Recipe().evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)["branch"].ravel()[0]) == 2
-assert r.evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)["branch"] == 2
+# ... with the tables over the mass ratio (mass-ratio/), whose branch (3) the default rule takes first
+assert os.path.exists(os.path.join(r.tables_dir, "mass-ratio", "M_G.csv"))
+assert int(sand_recipe.Recipe().evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)["branch"].ravel()[0]) == 3
+assert r.evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)["branch"] == 3
+assert sand.recipe.Recipe(branch="seed").evaluate(1000 * r.m0, 1000 * r.m0, 0.155, 0.155, 200.0)["branch"] == 2
 a = sand.generate("pca", 8, seed=1)
 rec = sand.collide(a, sand.generate("pca", 8, seed=2), v="0.1m/s", seed=3)
 n = sum(f["n"] for f in rec["fragments"])
