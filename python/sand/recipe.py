@@ -77,8 +77,10 @@ TABLE_NAMES = _r.TABLE_NAMES
 QUANTITIES = _r.QUANTITIES  # the registry of outcome quantities (name, unit, axis, description, seed)
 RecipeError = _r.RecipeError
 
-#: Table sets shipped with sand, by name: the seed's printed tables, sand's own N = 1000 ones (the
-#: first pass) and sand's with the paper's classes (docs/reproduction.md).
+#: Table sets shipped with sand, by name: the seed's printed tables (with sand's quartz tables over
+#: the mass ratio in its mass-ratio/ folder, which the default branch rule takes first; branch="seed"
+#: for the seed's alone), sand's own N = 1000 ones (the first pass) and sand's with the paper's
+#: classes (docs/reproduction.md).
 TABLE_SETS = {"seed": "", "sand-n1000": "sand-n1000", "sand-classes": "sand-classes"}
 
 #: Monomers in the larger aggregate of the collisions behind each shipped table set; used by
