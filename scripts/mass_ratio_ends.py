@@ -16,10 +16,16 @@ Two independent estimates of one value give |z| < 1 in about 68 % of cells and a
 a mean z away from 0 over many cells is a bias. Cells where both intervals have zero width and
 the values are equal (both stick, or q is not fitted on either side) count as agreeing (z = 0);
 the summary says how many cells had any spread.
+At the monomer end the per-collision ejecta are also compared directly, cell by cell, with an
+exact two-sided rank test (rank_test): the ejecta of a monomer are bimodal (a few monomers, or
+hundreds where a weak target splits), and a mean's bootstrap interval over a handful of runs
+does not hold that; the rank test does, and asks whether the two samples can come from one
+distribution.
 Writes OUT/ends.md (the tables and per quantity: cells, share with |z| < 1, mean z) and
 OUT/ends.json; prints ends.md.
 """
 import collections
+import itertools
 import json
 import math
 import os
@@ -98,6 +104,80 @@ def table(title, rows, summary, quantities):
     return lines
 
 
+def midranks(values):
+    """Ranks 1..n of values, ties sharing their mean rank."""
+    order = sorted(range(len(values)), key=lambda i: values[i])
+    ranks = [0.0] * len(values)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            ranks[order[k]] = (i + j) / 2 + 1
+        i = j + 1
+    return ranks
+
+
+def rank_test(a, b, max_subsets=500000):
+    """Two-sided exact permutation p of the rank sum (Wilcoxon-Mann-Whitney, ties as mid-ranks):
+    the share of the C(n_a + n_b, n_a) relabellings whose rank sum lies at least as far from its
+    mean as the observed one. Per-collision values, so a distribution with rare large events (a
+    target that splits) is compared as it is, not through a mean's bootstrap interval. NaN when a
+    side is empty or every value is equal."""
+    n_a, n_b = len(a), len(b)
+    if n_a == 0 or n_b == 0 or len(set(a) | set(b)) < 2:
+        return math.nan
+    ranks = midranks(list(a) + list(b))
+    mean = n_a * (n_a + n_b + 1) / 2
+    observed = abs(sum(ranks[:n_a]) - mean)
+    if math.comb(n_a + n_b, n_a) > max_subsets:
+        raise ValueError(f"rank_test: {n_a} + {n_b} values: too many relabellings to enumerate")
+    hits = total = 0
+    for subset in itertools.combinations(ranks, n_a):
+        total += 1
+        if abs(sum(subset) - mean) >= observed - 1e-9:
+            hits += 1
+    return hits / total
+
+
+def monomer_ejecta(path):
+    """(class, velocity) -> the per-collision ejected mass in projectile masses (all but the
+    largest fragment, as the analysis's local ejected_mass) of the head-on monomer records."""
+    out = collections.defaultdict(list)
+    with open(path) as fh:
+        for line in fh:
+            if not line.strip():
+                continue
+            r = json.loads(line)
+            t = r["task"]
+            n1, n2 = r["N1"], r["N2"]
+            if t.get("b_frac", 0.0) != 0.0 or min(n1, n2) / max(n1, n2) > MONOMER_RATIO:
+                continue
+            largest = max(f["n"] for f in r["fragments"])
+            out[(t["class"], round(t["velocity"], 6))].append((n1 + n2 - largest) / min(n1, n2))
+    return out
+
+
+def rank_table(ours, refs):
+    lines = ["### the monomer at b = 0, per collision: exact rank test", "",
+             "| class | v [cm/s] | runs ours / ref | median ours / ref | p |", "|---|---|---|---|---|"]
+    ps = []
+    for key in sorted(set(ours) & set(refs)):
+        a, b = ours[key], refs[key]
+        p = rank_test(a, b)
+        if not math.isnan(p):
+            ps.append(p)
+        med = lambda x: sorted(x)[len(x) // 2] if len(x) % 2 else 0.5 * (sorted(x)[len(x) // 2 - 1] + sorted(x)[len(x) // 2])
+        lines.append(f"| {key[0]} | {key[1]:g} | {len(a)} / {len(b)} | {med(a):.3g} / {med(b):.3g} | "
+                     + ("-" if math.isnan(p) else f"{p:.3f}") + " |")
+    below = sum(1 for p in ps if p < 0.05)
+    lines += ["", f"{len(ps)} cells tested: {below} with p < 0.05 ({0.05 * len(ps):.1f} expected by chance when both "
+              f"sides draw from one distribution); smallest p {min(ps) if ps else math.nan:.3f} (Bonferroni level for "
+              f"{len(ps)} cells: {0.05 / max(1, len(ps)):.4f})."]
+    return lines, {"cells": len(ps), "below_0.05": below, "p": ps}
+
+
 def finite_or_none(x):
     """JSON has no NaN or infinity: null for those."""
     if isinstance(x, float) and not math.isfinite(x):
@@ -135,7 +215,9 @@ def main(argv):
              f"({os.path.basename(global_path)}, {os.path.basename(local_path)}); {bootstrap} bootstrap replicates, "
              "68 % intervals; z = difference / half-widths in quadrature.", ""]
     lines += table("ratio 1 (b-averaged) against the equal-mass study", g_rows, g_sum, GLOBAL_QUANTITIES) + [""]
-    lines += table("the monomer at b = 0 against the local study (central)", l_rows, l_sum, LOCAL_QUANTITIES)
+    lines += table("the monomer at b = 0 against the local study (central)", l_rows, l_sum, LOCAL_QUANTITIES) + [""]
+    r_lines, r_sum = rank_table(monomer_ejecta(mr_path), monomer_ejecta(local_path))
+    lines += r_lines
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "ends.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
@@ -143,7 +225,8 @@ def main(argv):
         json.dump(finite_or_none({"inputs": {"mass_ratio": mr_path, "global": global_path, "local": local_path, "bootstrap": bootstrap,
                               "program": mr.get("program")},
                    "global": {"summary": g_sum, "rows": [[list(k), c] for k, c in g_rows]},
-                   "local": {"summary": l_sum, "rows": [[list(k), c] for k, c in l_rows]}}), fh, indent=1)
+                   "local": {"summary": l_sum, "rows": [[list(k), c] for k, c in l_rows]},
+                   "local_rank_test": r_sum}), fh, indent=1)
     print("\n".join(lines))
     return 0
 

@@ -122,3 +122,15 @@ def test_a_class_not_named_by_its_n_is_refused():
         assert "tpca-df2" in str(e)
     else:
         raise AssertionError("a class without -n<N> was accepted")
+
+
+def test_the_rank_test_is_exact_and_two_sided():
+    ends = load("mass_ratio_ends")
+    # fully separated samples of 6 and 6: 2 of the C(12, 6) = 924 relabellings are as extreme
+    assert math.isclose(ends.rank_test([1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12]), 2 / 924)
+    assert math.isclose(ends.rank_test([7, 8, 9, 10, 11, 12], [1, 2, 3, 4, 5, 6]), 2 / 924)
+    assert ends.rank_test([1, 2, 3], [1, 2, 3]) == 1.0
+    assert math.isnan(ends.rank_test([0, 0], [0, 0, 0])) and math.isnan(ends.rank_test([], [1.0]))
+    # one rare large value among small ones on one side does not make the samples differ
+    assert ends.rank_test([0, 0, 1, 1, 2, 300], [0, 1, 1, 2, 2, 1]) > 0.5
+    assert ends.midranks([5, 1, 5, 2]) == [3.5, 1.0, 3.5, 2.0]
