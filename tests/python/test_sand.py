@@ -466,7 +466,13 @@ def test_recipe_reads_the_mass_ratio_tables_between_their_nodes(tmp_path):
     v = math.sqrt(2 * x * r.E_br / r.m0)     # E/(N_mu E_br) = m0 v^2 / (2 E_br)
     out = r.evaluate(ratio * m_large, m_large, phi, phi, v)
     assert sand.recipe.BRANCHES[int(out["branch"])] == "mass-ratio"
-    assert float(out["M_G"]) == pytest.approx(f(lin["M_G"])(ratio, x, phi), rel=1e-9)
+    # M_G (the seed's global quantity, registry axis E/(N E_br)) is read between the slices 1/64
+    # and 1/8 along constant E/N: at slice r_i the row is x g(ratio) / g(r_i), g = r / (1 + r)^2
+    g = lambda q: q / (1 + q) ** 2
+    w = math.log(ratio * 64) / math.log(8)
+    along = (1 - w) * f(lin["M_G"])(1 / 64, x * g(ratio) / g(1 / 64), phi) + w * f(lin["M_G"])(1 / 8, x * g(ratio) / g(1 / 8), phi)
+    assert float(out["M_G"]) == pytest.approx(along, rel=1e-9)
+    assert abs(along - f(lin["M_G"])(ratio, x, phi)) > 1e-4  # the line matters here
     assert float(out["transferred_mass"]) == pytest.approx(f(lin["transferred_mass"])(ratio, x, phi), rel=1e-9)
     assert math.isnan(float(out["p_bouncing"]))
     seed = sand.recipe.Recipe(tables=str(tmp_path), size_monomers=1000, branch="seed")
@@ -508,8 +514,15 @@ def test_the_shipped_recipe_interpolates_in_the_quartz_tables_over_the_mass_rati
     assert float(hi["M_G"]) == pytest.approx(t["values"][i + 1, j, k], rel=1e-9)
     assert float(lo["M_G"]) != float(hi["M_G"])
     w = math.log(0.35 / 0.25) / math.log(2.0)
-    for q in ("M_G", "largest_over_target", "p_erosion"):
+    # the quantities on E/(N_mu E_br) along the row: the node values at the same velocity
+    for q in ("largest_over_target", "p_erosion", "p_fragmentation"):
         assert float(mid[q]) == pytest.approx((1 - w) * float(lo[q]) + w * float(hi[q]), rel=1e-9, abs=1e-12)
+    # M_G, M_r (E/(N E_br)) along constant E/N: the nodes at the velocities with the query's E/N
+    g = lambda q: q / (1 + q) ** 2
+    lo_n, hi_n = (r.evaluate(q * m_large, m_large, phi, phi, v * math.sqrt(g(0.35) / g(q))) for q in (0.25, 0.5))
+    assert float(lo_n["E_over_N_Ebr"]) == pytest.approx(float(mid["E_over_N_Ebr"]), rel=1e-12)
+    for q in ("M_G", "M_r"):
+        assert float(mid[q]) == pytest.approx((1 - w) * float(lo_n[q]) + w * float(hi_n[q]), rel=1e-9, abs=1e-12)
     seed = sand.recipe.Recipe(branch="seed")
     assert sand.recipe.BRANCHES[int(seed.evaluate(0.35 * m_large, m_large, phi, phi, v)["branch"])] in ("global", "local")
 

@@ -71,13 +71,49 @@ TEST(RecipeMassRatio, BetweenGridRatiosTheTablesAreReadInLogRatio) {
   EXPECT_TRUE(o.in_domain);
   const double lr = std::log10(ratio), le = std::log10(o.energies.E_over_Nmu_Ebr);
   EXPECT_NEAR(o.energies.E_over_Nmu_Ebr, x, 1e-9 * x);
-  EXPECT_NEAR(o.M_G, 0.6 + 0.1 * lr - 0.01 * le + 0.1 * phi, 1e-12);
-  EXPECT_NEAR(o.q, -0.5 + 0.1 * lr - 0.05 * le + 0.2 * phi, 1e-12);
+  // M_G and q (registry axis E/(N E_br)) are read between the slices 1/64 and 1/8 along constant
+  // E/N: at slice r_i the row is x g(r) / g(r_i), g = r / (1 + r)^2; the tables are linear in
+  // log10 of the row, so the value is f(r, x) shifted by the weighted log10(g(r) / g(r_i)).
+  auto g = [](double q) { return q / ((1 + q) * (1 + q)); };
+  const double w = (std::log(ratio) - std::log(1.0 / 64)) / (std::log(1.0 / 8) - std::log(1.0 / 64));
+  const double shift = (1 - w) * std::log10(g(ratio) / g(1.0 / 64)) + w * std::log10(g(ratio) / g(1.0 / 8));
+  EXPECT_GT(std::abs(shift), 0.01);  // the line matters here
+  EXPECT_NEAR(o.M_G, 0.6 + 0.1 * lr - 0.01 * (le + shift) + 0.1 * phi, 1e-12);
+  EXPECT_NEAR(o.q, -0.5 + 0.1 * lr - 0.05 * (le + shift) + 0.2 * phi, 1e-12);
+  // transferred_mass (axis E/(N_mu E_br)) along the row itself
   EXPECT_NEAR(o.quantities[sr::index(sr::Quantity::transferred_mass)], 0.2 - 0.1 * lr, 1e-12);
   EXPECT_TRUE(std::isnan(o.quantities[sr::index(sr::Quantity::p_bouncing)]));  // no such table
   // the distribution is built as in the global branch and holds the whole mass
   EXPECT_NEAR(o.distribution.mass_below(2 * o.m_total), o.m_total, 1e-9 * o.m_total);
   EXPECT_NEAR(o.distribution.g_mean, o.M_G * o.m_total, 1e-9 * o.m_total);
+}
+
+TEST(RecipeMassRatio, AQuantityThatDependsOnItsOwnScalingAloneIsReproducedBetweenTheRatios) {
+  // M_G = 0.5 + 0.1 log10(E/(N E_br)) and ejected_mass = 2 + log10(E/(N_mu E_br)), tabulated on
+  // E/(N_mu E_br): read along their own lines, both come back exactly at any ratio; read at fixed
+  // E/(N_mu E_br) (the plain multilinear look-up), M_G would be off by 0.1 log10 of g's change.
+  sr::RatioTables rt = ratio_tables();
+  sr::Table mg = *rt.table[sr::index(sr::Quantity::M_G)], ej = mg;
+  ej.quantity = "ejected_mass";
+  std::size_t n = 0;
+  for (double rv : mg.outer[0].values)
+    for (double e : mg.rows.values)
+      for (std::size_t c = 0; c < mg.cols.values.size(); ++c, ++n) {
+        const double e_over_n = e * rv / ((1 + rv) * (1 + rv));
+        mg.values[n] = 0.5 + 0.1 * std::log10(e_over_n);
+        ej.values[n] = 2.0 + std::log10(e);
+      }
+  rt.table[sr::index(sr::Quantity::M_G)] = mg;
+  rt.table[sr::index(sr::Quantity::ejected_mass)] = ej;
+  sr::Recipe r(sand::Material{}, kDir);
+  r.set_ratio_tables(rt);
+  for (const double ratio : {1.0 / 40, 1.0 / 20, 0.3, 0.7}) {
+    const sr::Outcome o = r.evaluate(at(r, ratio, 31.0, 0.3));
+    ASSERT_EQ(o.branch, sr::Branch::mass_ratio);
+    EXPECT_NEAR(o.M_G, 0.5 + 0.1 * std::log10(o.energies.E_over_N_Ebr), 1e-12) << ratio;
+    EXPECT_NEAR(o.quantities[sr::index(sr::Quantity::ejected_mass)], 2.0 + std::log10(o.energies.E_over_Nmu_Ebr), 1e-12)
+        << ratio;
+  }
 }
 
 TEST(RecipeMassRatio, TheSeedsRuleOutsideTheTablesAndOnRequest) {

@@ -244,6 +244,7 @@ void Recipe::set_ratio_tables(RatioTables tables) {
     check_ratio_table(*t, where);
     t->prepare();
     ratio_axis_[k] = axis_code(t->rows.name);
+    ratio_line_[k] = axis_code(std::string(kQuantities[k].axis));
   }
   ratio_range(tables);
   ratio_ = std::move(tables);
@@ -297,6 +298,34 @@ struct AxisValues {
     const Lookup l = t.interpolate_outer(&ratio, 1, x[code], t.rows.scale == AxisScale::log ? lx[code] : x[code], phi);
     in_domain = in_domain && l.in_domain;
     return l.value;
+  }
+  /// A mass-ratio table at (ratio, phi), between its two bracketing ratio slices along the line
+  /// on which the quantity's own energy scaling (`line`, its registry axis) stays at the query's
+  /// value, linearly in log ratio (docs/mass-ratio.md, "Which normalisation"). For a line of
+  /// constant E/N (codes 0, 1) the row coordinate E/(N_mu E_br) of slice r_i is the query's
+  /// times g(r) / g(r_i), g(r) = N_mu / N = r / (1 + r)^2; along E/(N_mu E_br) (code 2) it is the
+  /// query's own, the plain multilinear look-up. At a ratio node the slice is read exactly.
+  double get_ratio_line(const Table& t, int row_code, int line_code, double ratio, double phi, bool& in_domain) const {
+    const bool row_per_n = row_code != 2, line_per_n = line_code != 2;
+    if (row_per_n == line_per_n) return get_outer(t, row_code, ratio, phi, in_domain);
+    const std::vector<double>& r = t.outer[0].values;
+    std::size_t i = 0;
+    while (i + 2 < r.size() && ratio > r[i + 1]) ++i;
+    double w = r.size() == 1 ? 0.0 : (std::log(ratio) - std::log(r[i])) / (std::log(r[i + 1]) - std::log(r[i]));
+    w = std::clamp(w, 0.0, 1.0);  // the branch is taken inside the axis (to a 1e-9 slack)
+    auto g = [](double q) { return q / ((1.0 + q) * (1.0 + q)); };
+    double v = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      const double weight = side == 0 ? 1.0 - w : w;
+      if (weight == 0.0) continue;
+      const double ri = r[std::min(i + static_cast<std::size_t>(side), r.size() - 1)];
+      // row coordinate at slice ri with the query's value of the line's scaling
+      const double xi = row_per_n ? x[row_code] * g(ri) / g(ratio) : x[row_code] * g(ratio) / g(ri);
+      const Lookup l = t.interpolate_outer(&ri, 1, xi, t.rows.scale == AxisScale::log ? std::log10(xi) : xi, phi);
+      in_domain = in_domain && l.in_domain;
+      v += weight == 1.0 ? l.value : weight * l.value;
+    }
+    return v;
   }
 };
 
@@ -368,7 +397,8 @@ Outcome Recipe::evaluate_unchecked(const Collision& c) const {
   if (rule_ == BranchRule::automatic && ratio_.usable() && o.mass_ratio >= ratio_.ratio_min * (1.0 - 1e-9)) {
     o.branch = Branch::mass_ratio;
     for (std::size_t k = 0; k < kQuantityCount; ++k)
-      if (const auto& tk = ratio_.table[k]) o.quantities[k] = ax.get_outer(*tk, ratio_axis_[k], o.mass_ratio, o.phi_mean, in);
+      if (const auto& tk = ratio_.table[k])
+        o.quantities[k] = ax.get_ratio_line(*tk, ratio_axis_[k], ratio_line_[k], o.mass_ratio, o.phi_mean, in);
     o.q = o.quantities[index(Quantity::q)];
     o.M_r = std::max(0.0, o.quantities[index(Quantity::M_r)]);
     o.M_G = o.quantities[index(Quantity::M_G)];

@@ -11,7 +11,10 @@
 /// `sand analyse` from a sweep over mass ratios; issue 26) and BranchRule::automatic, every
 /// collision that is not hit-and-stick and whose m_small/m_large lies inside their mass-ratio axis
 /// takes the mass-ratio branch instead: q, M_r, M_G, sigma_G, phi_ratio (and every other
-/// quantity the folder holds) interpolated in log(m_small/m_large), log energy and phi, the
+/// quantity the folder holds) interpolated in log(m_small/m_large), log energy and phi -- between
+/// two ratio slices along the line on which the quantity's own energy scaling (its registry axis:
+/// E/N for the seed's global quantities, E/N_mu for the erosion and the new ones) is constant,
+/// the normalisation under which each varies least across the ratio (docs/mass-ratio.md) --, the
 /// distribution built as in the global branch. BranchRule::seed keeps the seed's rule.
 /// Collisions of different phi use <phi>_m = (phi1 m1 + phi2 m2)/(m1 + m2) (seed eq. psig-mw).
 ///
@@ -203,6 +206,9 @@ class Recipe {
   std::array<int, 7> axis_{};  // axis_code of each table, in kTableNames order
   RatioTables ratio_;
   std::array<int, kQuantityCount> ratio_axis_{};  // axis_code of each mass-ratio table
+  /// axis_code of each quantity's own energy scaling (its registry axis): between two ratio
+  /// slices the tables are read along the line on which it is constant
+  std::array<int, kQuantityCount> ratio_line_{};
   BranchRule rule_ = BranchRule::automatic;
 };
 
