@@ -26,15 +26,8 @@ assert all(len(p["b_values"]) == 6 for p in a["points"])
 assert a["model"] == "first-contact-every", a["model"]
 PY
 SAND="$SAND" "$SRC/scripts/ship_recipe" --mass-ratio "$DIR/fresh" "${FILES[@]}" > /dev/null
-n=0
-while IFS= read -r f; do
-  rel=${f#"$SHIPPED"/}
-  [[ -f "$DIR/fresh/$rel" ]] || { echo "FAIL: analyse does not make $rel"; exit 1; }
-  /usr/bin/python3 "$SRC/tests/analysis/same_tables.py" "$f" "$DIR/fresh/$rel" "$rel" || exit 1
-  n=$((n + 1))
-done < <(find "$SHIPPED" -name '*.csv' | sort)
-fresh=$(find "$DIR/fresh" -name '*.csv' | wc -l)
-[[ $n -ge 15 && $fresh -eq $n ]] || { echo "FAIL: $n tables shipped, analyse makes $fresh"; exit 1; }
+n=$(/usr/bin/python3 "$SRC/tests/analysis/same_tables.py" --dirs "$SHIPPED" "$DIR/fresh" 15) || { echo "$n"; exit 1; }
+n=${n%% *}
 # The default recipe (data/recipe, with mass-ratio/ in it) at the nodes m_p/m_t = 1/4 and 1/2 and
 # between them, on the fluffy class's phi column and the 2 m/s row.
 /usr/bin/python3 - "$SAND" "$SHIPPED" <<'PY'

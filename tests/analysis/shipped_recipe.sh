@@ -37,16 +37,8 @@ assert g["model"] == l["model"] == "first-contact-every", (g["model"], l["model"
 PY
 ANALYSE_OPTIONS=$(cat "$SHIPPED/analyse-options" 2>/dev/null || true) \
   SAND="$SAND" "$SRC/scripts/ship_recipe" "$DIR/fresh" "${GLOBAL_FILES[@]}" "$RES/$LOCAL.jsonl" > /dev/null
-n=0
-while IFS= read -r f; do
-  rel=${f#"$SHIPPED"/}
-  [[ -f "$DIR/fresh/$rel" ]] || { echo "FAIL: analyse does not make $rel"; exit 1; }
-  /usr/bin/python3 "$SRC/tests/analysis/same_tables.py" "$f" "$DIR/fresh/$rel" "$rel" || exit 1
-  n=$((n + 1))
-done < <(find "$SHIPPED" -name '*.csv' | sort)
-[[ $n -ge 7 ]] || { echo "FAIL: only $n shipped tables"; exit 1; }
-fresh=$(find "$DIR/fresh" -name '*.csv' | wc -l)
-[[ $fresh -eq $n ]] || { echo "FAIL: analyse makes $fresh tables, $n are shipped"; exit 1; }
+n=$(/usr/bin/python3 "$SRC/tests/analysis/same_tables.py" --dirs "$SHIPPED" "$DIR/fresh" 7) || { echo "$n"; exit 1; }
+n=${n%% *}
 # The shipped tables drive the recipe.
 "$SAND" recipe --tables "$SHIPPED" --m1 2.4e-9 --m2 2.4e-9 --phi1 0.15 --phi2 0.15 --v 1m/s --json > "$DIR/r.json"
 # ... and a recipe drawn from them is a distribution: finite parameters, positive masses.
