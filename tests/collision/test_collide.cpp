@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "small_spec.hpp"
 #include "sand/aggregate/aggregate.hpp"
 #include "sand/aggregate/structure.hpp"
 #include "sand/collision/collision.hpp"
@@ -18,20 +19,7 @@ using namespace sand::collision;
 
 namespace {
 
-CollisionSpec small_spec(std::size_t n, double v_cm_s, double b_frac = 0.0, std::uint64_t seed = 3) {
-  CollisionSpec s;
-  for (auto* src : {&s.projectile, &s.target}) {
-    src->generator.method = "tpca";
-    src->generator.n = n;
-    src->generator.df = 2.0;
-    src->generator.kf = 1.6;
-    src->generator.seed = 0;
-  }
-  s.velocity = v_cm_s;
-  s.b_frac = b_frac;
-  s.seed = seed;
-  return s;
-}
+using sand::test::small_spec;
 
 // Velocity of two equal aggregates of n monomers each at which E = x N E_br (N = 2n):
 // E = 1/2 (n m0 / 2) v^2 = x 2n E_br  ->  v = sqrt(8 x E_br / m0).

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "small_spec.hpp"
 #include "sand/collision/collision.hpp"
 #include "sand/core/error.hpp"
 #include "sand/record/collision_record.hpp"
@@ -21,20 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-collision::CollisionSpec small_spec(std::size_t n, double v_cm_s, double b_frac, std::uint64_t seed) {
-  collision::CollisionSpec s;
-  for (auto* src : {&s.projectile, &s.target}) {
-    src->generator.method = "tpca";
-    src->generator.n = n;
-    src->generator.df = 2.0;
-    src->generator.kf = 1.6;
-    src->generator.seed = 0;
-  }
-  s.velocity = v_cm_s;
-  s.b_frac = b_frac;
-  s.seed = seed;
-  return s;
-}
+using sand::test::small_spec;
 
 // One collide record for the whole file (it takes a second): fast enough to break into pieces.
 const json& fresh() {
