@@ -55,6 +55,7 @@ add_custom_target(sand_version ALL
           -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/SandVersion.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/sand/core/version.hpp
   COMMENT "git revision for sand --version and the records")
+include(cmake/SandBuildInfo.cmake)
 
 if(SAND_ENABLE_TESTING)
   enable_testing()

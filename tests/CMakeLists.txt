@@ -8,7 +8,8 @@ function(sand_add_stage_tests stage)
   add_executable(test_${stage} ${sources})
   target_link_libraries(test_${stage} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${stage} PRIVATE
-    SAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SAND_BINARY="$<TARGET_FILE:sand>")
+    SAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SAND_BINARY="$<TARGET_FILE:sand>"
+    SAND_TEST_BUILT_NATIVE=$<BOOL:${SAND_NATIVE}> SAND_TEST_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
   add_dependencies(test_${stage} sand)
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
 endfunction()

@@ -4,6 +4,8 @@
 
 #include "run_sand.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 #include <set>
@@ -61,6 +63,23 @@ TEST(Cli, VersionNamesTheCheckedOutRevision) {
   while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
   const auto r = run("--version");
   EXPECT_NE(r.out.find("(" + head), std::string::npos) << r.out << " vs HEAD " << head;
+}
+
+// A record must name its build, not only its revision: the same revision built with and without
+// -march=native gives different round-off (docs/collision.md, "Reproducibility"), and the
+// committed studies were run with native builds.
+TEST(Cli, VersionAndRecordsNameTheBuild) {
+  const auto v = run("--version");
+  ASSERT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("\nbuild: " SAND_TEST_COMPILER ", "), std::string::npos) << v.out;
+  const auto m = run("material --json");
+  ASSERT_EQ(m.code, 0) << m.out;
+  const auto build = nlohmann::json::parse(m.out).at("program").at("build");
+  EXPECT_EQ(build.at("compiler"), SAND_TEST_COMPILER);
+  EXPECT_EQ(build.at("native").get<bool>(), static_cast<bool>(SAND_TEST_BUILT_NATIVE)) << build.dump();
+  const std::string march = build.at("march");
+  EXPECT_EQ(march.rfind("native", 0) == 0, static_cast<bool>(SAND_TEST_BUILT_NATIVE)) << march;
+  EXPECT_FALSE(build.at("type").get<std::string>().empty());
 }
 
 TEST(Cli, MaterialTakesMaterialAsEveryCommandDoes) {

@@ -7,6 +7,7 @@
 
 #include "sand/cli/commands.hpp"
 #include "sand/core/error.hpp"
+#include "sand/core/provenance.hpp"
 #include "sand/core/version.hpp"
 
 namespace {
@@ -23,7 +24,8 @@ std::string one_line(std::string s) {
 int main(int argc, char** argv) {
   CLI::App app{"sand: grain-by-grain simulations of dust-aggregate collisions and the collision recipe\n"
                "(Paszun & Dominik 2009). Units are cgs; a value may carry a unit, e.g. 1m/s or 0.6um."};
-  app.set_version_flag("--version", std::string("sand ") + sand::kVersion + " (" + sand::kGitRevision + ")");
+  app.set_version_flag("--version", std::string("sand ") + sand::kVersion + " (" + sand::kGitRevision + ")\nbuild: " +
+                                        sand::build_line());
   app.require_subcommand(1);
   app.fallthrough();
   sand::cli::register_demo(app);

@@ -1,11 +1,26 @@
 #include "sand/core/provenance.hpp"
 
+#include "sand/core/build_info.hpp"
 #include "sand/core/version.hpp"
 
 namespace sand {
 
 nlohmann::json program_info() {
-  return {{"program", "sand"}, {"version", kVersion}, {"git", kGitRevision}};
+  return {{"program", "sand"}, {"version", kVersion}, {"git", kGitRevision}, {"build", build_info()}};
+}
+
+nlohmann::json build_info() {
+  return {{"compiler", kBuildCompiler},
+          {"type", kBuildType},
+          {"march", kBuildMarch},
+          {"native", kBuildNative},
+          {"cxx_flags", kBuildCxxFlags}};
+}
+
+std::string build_line() {
+  std::string line = std::string(kBuildCompiler) + ", " + kBuildType + ", -march " + kBuildMarch;
+  if (*kBuildCxxFlags != '\0') line += ", CXXFLAGS " + std::string(kBuildCxxFlags);
+  return line;
 }
 
 namespace {
