@@ -41,5 +41,14 @@ def main(path):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip().splitlines()[-1].strip() if len(sys.argv) < 2 else __doc__)
+        sys.exit(0 if len(sys.argv) > 1 else 2)
     for p in sys.argv[1:]:
-        main(p)
+        if not os.path.isfile(p):
+            sys.exit(f"compact_results.py: no such results file: {p}")
+        try:
+            main(p)
+        except json.JSONDecodeError as e:
+            os.remove(p + ".tmp")
+            sys.exit(f"compact_results.py: {p}: not a JSON-lines results file ({e})")

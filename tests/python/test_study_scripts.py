@@ -134,3 +134,44 @@ def test_the_rank_test_is_exact_and_two_sided():
     # one rare large value among small ones on one side does not make the samples differ
     assert ends.rank_test([0, 0, 1, 1, 2, 300], [0, 1, 1, 2, 2, 1]) > 0.5
     assert ends.midranks([5, 1, 5, 2]) == [3.5, 1.0, 3.5, 2.0]
+
+
+# --- scripts/compact_results.py: what the committed results files are shrunk with ---
+
+def _record(sizes):
+    return {"task": {"id": "x"}, "fragments": [{"n": n, "phi_sigma": 0.123456789, "from_projectile": 0, "com": [0, 0, 0]}
+                                              for n in sizes]}
+
+
+def test_compacting_keeps_the_ten_largest_and_counts_equal_small_ones(tmp_path):
+    import json
+    import subprocess
+    import sys
+    sizes = [500, 200, 100, 50, 40, 30, 20, 10, 9, 8, 1, 1, 1, 2]
+    path = tmp_path / "r.jsonl"
+    path.write_text(json.dumps(_record(sizes)) + "\n\n")
+    script = os.path.join(SOURCE, "scripts", "compact_results.py")
+    subprocess.run([sys.executable, script, str(path)], check=True)
+    (rec,) = [json.loads(l) for l in path.read_text().splitlines() if l.strip()]
+    frags = rec["fragments"]
+    assert [f["n"] for f in frags[:10]] == sizes[:10] and all("com" in f for f in frags[:10])
+    rest = {(f["n"], f.get("count", 1)) for f in frags[10:]}
+    assert rest == {(1, 3), (2, 1)} and all("com" not in f for f in frags[10:])
+    assert sum(f["n"] * f.get("count", 1) for f in frags) == sum(sizes)  # no mass lost
+    assert "compacted" in rec
+    before = path.read_text()
+    subprocess.run([sys.executable, script, str(path)], check=True)
+    assert path.read_text() == before  # compacting twice changes nothing
+
+
+def test_compacting_a_missing_or_malformed_file_names_it_and_leaves_it(tmp_path):
+    import subprocess
+    import sys
+    script = os.path.join(SOURCE, "scripts", "compact_results.py")
+    missing = subprocess.run([sys.executable, script, str(tmp_path / "nope.jsonl")], capture_output=True, text=True)
+    assert missing.returncode != 0 and "no such results file" in missing.stderr and "Traceback" not in missing.stderr
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text("{not json\n")
+    r = subprocess.run([sys.executable, script, str(bad)], capture_output=True, text=True)
+    assert r.returncode != 0 and "not a JSON-lines results file" in r.stderr and "Traceback" not in r.stderr
+    assert bad.read_text() == "{not json\n" and not (tmp_path / "bad.jsonl.tmp").exists()
