@@ -41,9 +41,10 @@ def main(path):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
-        print(__doc__.strip().splitlines()[-1].strip() if len(sys.argv) < 2 else __doc__)
-        sys.exit(0 if len(sys.argv) > 1 else 2)
+    if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
+        sys.exit(print(__doc__))
+    if len(sys.argv) < 2:
+        sys.exit("usage: compact_results.py RESULTS.jsonl [MORE.jsonl ...]")
     for p in sys.argv[1:]:
         if not os.path.isfile(p):
             sys.exit(f"compact_results.py: no such results file: {p}")

@@ -67,7 +67,7 @@ TEST(Cli, VersionNamesTheCheckedOutRevision) {
 
 // A record must name its build, not only its revision: the same revision built with and without
 // -march=native gives different round-off (docs/collision.md, "Reproducibility"), and the
-// committed studies were run with native builds.
+// studies that 2edeccc wrote were run with native builds.
 TEST(Cli, VersionAndRecordsNameTheBuild) {
   const auto v = run("--version");
   ASSERT_EQ(v.code, 0);
